@@ -1,0 +1,24 @@
+cmake_minimum_required(VERSION 3.20)
+project(hexweb VERSION 0.1.0 LANGUAGES CXX)
+
+option(HEXWEB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HEXWEB_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(HexwebDependencies)
+
+add_subdirectory(kernel)
+add_subdirectory(io)
+add_subdirectory(apps)
+if(HEXWEB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,112 @@
+#include "apps/hexweb/commands.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/hexweb/run_job.h"
+#include "io/report.h"
+#include "io/web_io.h"
+
+#ifdef HEXWEB_HAVE_PLANAR
+#include "apps/hexweb/planar_commands.h"
+#endif
+
+namespace hexweb::app {
+
+namespace {
+
+void printFigures(const analysis::QualityReport& q) {
+  for (const analysis::Figure* f : q.figures())
+    if (f->applies())
+      std::fprintf(stderr, "  %-13s relative %.4g  absolute %.4g\n", f->name.c_str(),
+                   *f->relative(), *f->overall);
+}
+
+}  // namespace
+
+int cmdRun(const std::string& jobFile, const std::string& outDir, const CommonFlags& flags) {
+  const LoadedJob lj = loadJob(jobFile);
+  if (std::filesystem::exists(outDir) && !std::filesystem::is_directory(outDir))
+    throw io::InputError(outDir + ": output path exists and is not a folder");
+  if (!flags.quiet)
+    std::fprintf(stderr, "hexweb: %s: reference loaded in %.2f s\n", lj.job.name.c_str(),
+                 lj.loadSeconds);
+  auto progress = [&](const solve::IterationInfo& it, const std::vector<std::string>& names) {
+    if (flags.quiet) return;
+    std::fprintf(stderr, "iter %3d  %s  E %.6e  mu %.2e  %.3f s |", it.iteration,
+                 it.accepted ? "ok " : "rej", it.energy, it.mu, it.elapsedS);
+    for (size_t k = 0; k < names.size() && k < it.termEnergies.size(); ++k)
+      std::fprintf(stderr, " %s %.3e", names[k].c_str(), it.termEnergies[k]);
+    std::fprintf(stderr, "\n");
+  };
+  const RunResult r = runJob(lj, progress);
+  writeRunOutputs(lj, r, outDir);
+  if (!flags.quiet) {
+    std::fprintf(stderr, "hexweb: %s after %d iterations in %.3f s; %d vertices\n",
+                 solve::toString(r.summary.termination), r.summary.iterations,
+                 r.summary.timeTotal, r.quality.numVertices);
+    printFigures(r.quality);
+    std::fprintf(stderr, "hexweb: wrote %s\n", outDir.c_str());
+  }
+  if (flags.json)
+    std::cout << io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof, lj.job.name);
+  return 0;
+}
+
+int cmdCheck(const std::string& webFile, const std::string& jobFile, const CommonFlags& flags) {
+  const LoadedJob lj = loadJob(jobFile);
+  lattice::Web web = io::readWeb(webFile);
+  assignProperties(lj.job, web);
+  const analysis::QualityReport q = analysis::measureQuality(web, qualityRequest(lj));
+  const analysis::DofCount d = dofOf(lj.job, web.lattice);
+  if (flags.json) {
+    std::cout << io::qualityToJson(q, nullptr, nullptr, &d, lj.job.name);
+  } else {
+    std::cout << io::reportMarkdown(q, nullptr, nullptr, &d, lj.job.name, jobFile);
+  }
+  return 0;
+}
+
+int cmdDof(const std::string& jobFile, const CommonFlags& flags) {
+  const LoadedJob lj = loadJob(jobFile);
+  const lattice::Web web = initialWeb(lj);
+  const analysis::DofCount d = dofOf(lj.job, web.lattice);
+  if (flags.json) {
+    nlohmann::json j = {{"vertices", web.lattice.numVertices()},
+                        {"interior_vertices", web.lattice.numInterior()},
+                        {"variables", d.variables},
+                        {"conditions", d.conditions()},
+                        {"remaining", d.remaining()}};
+    for (const auto& l : d.lines)
+      j["by_property"].push_back(
+          {{"property", l.what}, {"polylines", l.polylines}, {"conditions", l.conditions}});
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << lj.job.name << ": " << web.lattice.numVertices() << " vertices ("
+              << web.lattice.numInterior() << " interior)\n"
+              << io::dofText(d);
+  }
+  return 0;
+}
+
+int cmdPlanar(const std::string& file, const std::string& outDir, const CommonFlags& flags) {
+#ifdef HEXWEB_HAVE_PLANAR
+  return runPlanarCommand(file, outDir, flags.quiet, flags.json);
+#else
+  std::cerr << "hexweb planar: not part of this build\n";
+  return 1;
+#endif
+}
+
+int cmdDeform(const std::string& file, const std::string& outDir, const CommonFlags& flags) {
+#ifdef HEXWEB_HAVE_PLANAR
+  return runDeformCommand(file, outDir, flags.quiet, flags.json);
+#else
+  std::cerr << "hexweb deform: not part of this build\n";
+  return 1;
+#endif
+}
+
+}  // namespace hexweb::app

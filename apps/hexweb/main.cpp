@@ -1,0 +1,74 @@
+// hexweb command line (ARCHITECTURE.md "Command line"): run, check, dof, planar, deform.
+// Exit 0 on success, 2 on bad input (message on stderr, nothing written), 1 on internal failure.
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/hexweb/commands.h"
+#include "io/job.h"
+
+int main(int argc, char** argv) {
+  // OpenCASCADE's translators print statistics on stdout; stdout belongs to --json.
+  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  CLI::App app{"hexweb — functional webs for freeform architecture (Deng, Pottmann, Wallner 2011)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hexweb 0.1.0");
+  hexweb::app::CommonFlags common;
+  auto addCommon = [&](CLI::App* sub) {
+    sub->add_flag("--quiet,-q", common.quiet, "no progress on stderr");
+    sub->add_flag("--json", common.json, "print the summary as JSON on stdout");
+  };
+
+  std::string jobFile, outDir, webFile, inputFile;
+  CLI::App* run = app.add_subcommand("run", "optimize the web of a job file (hexweb-job/1)");
+  run->add_option("JOB", jobFile, "job file")->required();
+  run->add_option("-o,--output", outDir, "output folder (created; written all or nothing)")
+      ->required();
+  addCommon(run);
+
+  CLI::App* check = app.add_subcommand("check", "quality figures of an existing web.json");
+  check->add_option("WEB", webFile, "web file (hexweb-web/1)")->required();
+  check->add_option("--job", jobFile, "job file giving the properties and the reference")
+      ->required();
+  addCommon(check);
+
+  CLI::App* dof = app.add_subcommand("dof", "count variables, conditions and d.o.f. of a job");
+  dof->add_option("JOB", jobFile, "job file")->required();
+  addCommon(dof);
+
+  CLI::App* planar = app.add_subcommand("planar", "sample a continuous planar web (hexweb-planar/1)");
+  planar->add_option("FILE", inputFile, "planar web file")->required();
+  planar->add_option("-o,--output", outDir, "output folder")->required();
+  addCommon(planar);
+
+  CLI::App* deform = app.add_subcommand("deform", "deform a continuous planar web by SQP");
+  deform->add_option("FILE", inputFile, "deformation file")->required();
+  deform->add_option("-o,--output", outDir, "output folder")->required();
+  addCommon(deform);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (run->parsed()) return hexweb::app::cmdRun(jobFile, outDir, common);
+    if (check->parsed()) return hexweb::app::cmdCheck(webFile, jobFile, common);
+    if (dof->parsed()) return hexweb::app::cmdDof(jobFile, common);
+    if (planar->parsed()) return hexweb::app::cmdPlanar(inputFile, outDir, common);
+    if (deform->parsed()) return hexweb::app::cmdDeform(inputFile, outDir, common);
+  } catch (const hexweb::io::InputError& e) {
+    std::cerr << "hexweb: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hexweb: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,357 @@
+#include "apps/hexweb/run_job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "io/output_dir.h"
+#include "io/reference_io.h"
+#include "io/report.h"
+#include "io/web_io.h"
+#include "kernel/lattice/footprint.h"
+#include "kernel/terms/boundary.h"
+#include "kernel/terms/fairing.h"
+#include "kernel/terms/planar.h"
+#include "kernel/terms/proximity.h"
+
+namespace hexweb::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string jobName(const io::JobSpec& job) { return job.file.filename().string(); }
+
+[[noreturn]] void inputError(const io::JobSpec& job, const std::string& field,
+                             const std::string& what) {
+  throw io::InputError(jobName(job) + ": " + field + ": " + what);
+}
+
+// Points that define the plane and outline of the domain: the boundary curve if any, else the
+// reference surface.
+std::vector<Eigen::Vector3d> framePoints(const LoadedJob& lj) {
+  if (lj.boundary) return lj.boundary->points();
+  std::vector<Eigen::Vector3d> pts;
+  const auto& V = lj.surface->vertices();
+  for (Eigen::Index v = 0; v < V.rows(); ++v) pts.push_back(V.row(v).transpose());
+  return pts;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> outlineIn(const LoadedJob& lj,
+                                                    const lattice::PlaneFrame& f) {
+  std::vector<std::vector<Eigen::Vector2d>> loops;
+  auto add = [&](const std::vector<Eigen::Vector3d>& pts) {
+    std::vector<Eigen::Vector2d> loop;
+    for (const auto& p : pts) loop.push_back(f.toPlane(p));
+    loops.push_back(std::move(loop));
+  };
+  if (lj.boundary) {
+    add(lj.boundary->points());
+  } else {
+    for (const auto& loop : lj.surface->boundaryLoops()) add(loop);
+  }
+  return loops;
+}
+
+// Flat lattice of a fixed domain, centred on the outline's centroid and sized to its extent.
+lattice::Web flatDomain(const LoadedJob& lj, const lattice::Lattice& L,
+                        const lattice::PlaneFrame& f, double spacing) {
+  lattice::Web web;
+  web.lattice = L;
+  std::vector<Eigen::Vector2d> q;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& p : L.ijs()) {
+    q.push_back(lattice::latticePoint(p, 1.0));
+    c += q.back();
+  }
+  c /= static_cast<double>(q.size());
+  double h = spacing;
+  if (!(h > 0.0)) {
+    // Fit: the lattice's radius matches the outline's radius around its centroid.
+    double rl = 0.0, ro = 0.0;
+    for (const auto& p : q) rl = std::max(rl, (p - c).norm());
+    const auto loops = outlineIn(lj, f);
+    Eigen::Vector2d oc = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (const auto& loop : loops)
+      for (const auto& p : loop) oc += p, ++n;
+    oc /= std::max(n, 1);
+    for (const auto& loop : loops)
+      for (const auto& p : loop) ro = std::max(ro, (p - oc).norm());
+    h = rl > 0.0 ? ro / rl : 1.0;
+    c -= oc / h;
+  }
+  web.V.resize(L.numVertices(), 3);
+  for (int v = 0; v < L.numVertices(); ++v)
+    web.V.row(v) = f.fromPlane(h * (q[v] - c)).transpose();
+  return web;
+}
+
+std::vector<const lattice::Polyline*> selected(const lattice::Lattice& L, int family, int every,
+                                               int offset, size_t minVertices) {
+  std::vector<const lattice::Polyline*> out;
+  for (const auto& pl : L.polylines(family))
+    if (lattice::selectsIndex(pl.index, every, offset) && pl.vertices.size() >= minVertices)
+      out.push_back(&pl);
+  return out;
+}
+
+terms::PlaneKind planeKind(const std::string& p) {
+  return p == "horizontal" ? terms::PlaneKind::Horizontal
+         : p == "vertical" ? terms::PlaneKind::Vertical
+                           : terms::PlaneKind::Free;
+}
+
+bool meetsTargets(const analysis::QualityReport& q,
+                  const std::vector<std::pair<std::string, double>>& targets) {
+  for (const auto& [name, limit] : targets)
+    for (const analysis::Figure* f : q.figures())
+      if (f->name == name && f->applies() && *f->relative() > limit) return false;
+  return true;
+}
+
+}  // namespace
+
+LoadedJob loadJob(const std::filesystem::path& jobFile) {
+  const auto t0 = Clock::now();
+  LoadedJob lj;
+  lj.job = io::readJob(jobFile);
+  const io::JobSpec& job = lj.job;
+  for (const auto& p : job.properties)
+    if (p.property == "geodesic" || p.property == "circular")
+      inputError(job, "properties[" + std::to_string(&p - job.properties.data()) + "].property",
+                 "'" + p.property + "' is not supported by this build yet (planar, horizontal "
+                 "and vertical are)");
+  if (!job.reference.surface.empty())
+    lj.surface = std::make_unique<reference::Surface>(
+        io::readSurface(job.reference.surface, job.reference.meshTolerance));
+  if (job.reference.boundaryIsSurfaceBoundary) {
+    if (!lj.surface) inputError(job, "reference.boundary", "surface-boundary needs a surface");
+    lj.boundary =
+        std::make_unique<reference::BoundaryCurve>(io::surfaceBoundary(*lj.surface));
+  } else if (!job.reference.boundaryFile.empty()) {
+    lj.boundary = std::make_unique<reference::BoundaryCurve>(
+        io::readBoundary(job.reference.boundaryFile));
+  }
+  lj.loadSeconds = since(t0);
+  return lj;
+}
+
+void assignProperties(const io::JobSpec& job, lattice::Web& web) {
+  web.resetInfo();
+  for (const auto& p : job.properties) {
+    const auto& pls = web.lattice.polylines(p.family);
+    for (size_t k = 0; k < pls.size(); ++k)
+      if (lattice::selectsIndex(pls[k].index, p.every, p.offset)) {
+        auto& props = web.info[p.family - 1][k].properties;
+        if (std::find(props.begin(), props.end(), p.property) == props.end())
+          props.push_back(p.property);
+      }
+  }
+}
+
+lattice::Web initialWeb(const LoadedJob& lj) {
+  const io::JobSpec& job = lj.job;
+  const std::string& domain = job.lattice.domain;
+  lattice::Web web;
+  web.units = job.units;
+  if (job.init.method == "file") {
+    web = io::readWeb(job.init.file);
+    web.units = job.units;
+  } else {
+    const lattice::PlaneFrame frame = lattice::fitFrame(framePoints(lj));
+    if (domain == "footprint") {
+      lattice::Footprint fp;
+      try {
+        fp = lattice::footprintLattice(outlineIn(lj, frame), job.lattice.vertices,
+                                       job.lattice.edge);
+      } catch (const std::invalid_argument& e) {
+        inputError(job, "lattice", e.what());
+      }
+      web.lattice = fp.lattice;
+      web.V.resize(fp.lattice.numVertices(), 3);
+      for (int v = 0; v < fp.lattice.numVertices(); ++v)
+        web.V.row(v) = frame.fromPlane(fp.planar[v]).transpose();
+    } else if (domain == "cylinder") {
+      inputError(job, "lattice.domain", "'cylinder' is not supported by this build yet");
+    } else {
+      const auto& s = job.lattice.size;
+      lattice::Lattice L = domain == "parallelogram" ? lattice::Lattice::parallelogram(s[0], s[1])
+                           : domain == "hexagon"     ? lattice::Lattice::hexagon(s[0])
+                                                     : lattice::Lattice::triangle(s[0]);
+      web = flatDomain(lj, L, frame, job.lattice.spacing);
+    }
+    if (job.init.method == "project") {
+      if (!lj.surface) inputError(job, "init.method", "'project' needs reference.surface");
+      for (int v = 0; v < web.V.rows(); ++v)
+        web.V.row(v) = lj.surface->closest(web.V.row(v).transpose()).point.transpose();
+    } else if (job.init.method == "planar-web") {
+      inputError(job, "init.method", "'planar-web' is not supported by this build yet");
+    }
+    web.units = job.units;
+  }
+  if (web.lattice.numInterior() == 0)
+    inputError(job, "lattice", "the lattice has no interior vertex (" +
+                                   std::to_string(web.lattice.numVertices()) + " vertices)");
+  if (!web.V.allFinite()) inputError(job, "init", "initial positions are not finite");
+  assignProperties(job, web);
+  return web;
+}
+
+analysis::QualityRequest qualityRequest(const LoadedJob& lj) {
+  analysis::QualityRequest q;
+  for (const auto& f : lj.job.fairing)
+    for (int r : f.families) q.fairingOrders[r - 1].push_back(f.order);
+  q.surface = lj.surface.get();
+  q.boundary = lj.boundary.get();
+  return q;
+}
+
+analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L) {
+  std::vector<analysis::PropertyRequest> props;
+  for (const auto& p : job.properties) props.push_back({p.family, p.property, p.every, p.offset});
+  return analysis::countDof(L, props);
+}
+
+RunResult runJob(const LoadedJob& lj,
+                 const std::function<void(const solve::IterationInfo&,
+                                          const std::vector<std::string>&)>& progress) {
+  const io::JobSpec& job = lj.job;
+  RunResult res;
+  const auto t0 = Clock::now();
+  res.initial = initialWeb(lj);
+  res.initSeconds = since(t0);
+  const analysis::QualityRequest qreq = qualityRequest(lj);
+  res.initialQuality = analysis::measureQuality(res.initial, qreq);
+  res.dof = dofOf(job, res.initial.lattice);
+  const lattice::Lattice& L = res.initial.lattice;
+  const double scale = res.initialQuality.meanEdge > 0 ? res.initialQuality.meanEdge : 1.0;
+
+  solve::Problem problem(res.initial.V);
+  struct PlaneOwner {
+    int family;
+    std::vector<const lattice::Polyline*> polylines;
+    const terms::PlanarTerm* term;
+  };
+  std::vector<PlaneOwner> planeOwners;
+  for (size_t k = 0; k < job.properties.size(); ++k) {
+    const auto& p = job.properties[k];
+    auto pls = selected(L, p.family, p.every, p.offset, p.property == "horizontal" ? 2 : 3);
+    if (pls.empty())
+      inputError(job, "properties[" + std::to_string(k) + "]",
+                 "selects no polyline with enough vertices on this lattice");
+    auto term = std::make_unique<terms::PlanarTerm>(problem, pls, planeKind(p.property), scale,
+                                                    p.property + " L" + std::to_string(p.family));
+    term->setNormalizedWeight(p.weight);
+    planeOwners.push_back({p.family, pls, term.get()});
+    problem.addTerm(std::move(term));
+  }
+  for (size_t k = 0; k < job.fairing.size(); ++k) {
+    const auto& f = job.fairing[k];
+    std::vector<const lattice::Polyline*> pls;
+    std::string label = f.order == 2 ? "fair II" : "fair III";
+    for (int r : f.families) {
+      for (const auto& pl : L.polylines(r)) pls.push_back(&pl);
+      label += " L" + std::to_string(r);
+    }
+    auto term = std::make_unique<terms::FairingTerm>(pls, f.order, label);
+    if (term->numBlocks() == 0) continue;
+    term->setNormalizedWeight(f.weight);
+    problem.addTerm(std::move(term));
+  }
+  std::vector<int> allVertices(L.numVertices());
+  for (int v = 0; v < L.numVertices(); ++v) allVertices[v] = v;
+  if (job.proximity.enabled) {
+    std::unique_ptr<solve::Term> term;
+    if (job.proximity.mode == "web-to-reference") {
+      term = std::make_unique<terms::ProximityWebToReferenceTerm>(*lj.surface, allVertices);
+    } else {
+      Eigen::MatrixX3i F(L.triangles().size(), 3);
+      for (size_t f = 0; f < L.triangles().size(); ++f)
+        F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
+      const int n = job.proximity.samples > 0 ? job.proximity.samples : 2 * L.numVertices();
+      term = std::make_unique<terms::ProximityReferenceToWebTerm>(F, lj.surface->sampleUniform(n));
+    }
+    term->setNormalizedWeight(job.proximity.weight);
+    problem.addTerm(std::move(term));
+  }
+  if (job.boundary.enabled) {
+    const auto& loops = L.boundaryLoops();
+    if (loops.empty()) inputError(job, "boundary", "the lattice has no boundary loop");
+    const auto& loop = *std::max_element(loops.begin(), loops.end(), [](auto& a, auto& b) {
+      return a.size() < b.size();
+    });
+    std::unique_ptr<solve::Term> term;
+    if (job.boundary.mode == "tangent") {
+      term = std::make_unique<terms::BoundaryTangentTerm>(*lj.boundary, loop);
+    } else {
+      const int n = job.boundary.samples > 0 ? job.boundary.samples
+                                             : 4 * static_cast<int>(loop.size());
+      term = std::make_unique<terms::BoundaryClosestTerm>(loop, true,
+                                                          lj.boundary->sampleUniform(n));
+    }
+    term->setNormalizedWeight(job.boundary.weight);
+    problem.addTerm(std::move(term));
+  }
+
+  solve::Options opt;
+  opt.maxIterations = job.solver.maxIterations;
+  opt.timeLimitS = job.solver.timeLimitS;
+  opt.functionTolerance = job.solver.functionTolerance;
+  opt.gradientTolerance = job.solver.gradientTolerance;
+  opt.stepTolerance = job.solver.stepTolerance;
+  opt.initialLambda = job.solver.initialLambda;
+  if (const char* o = std::getenv("HEXWEB_ORDERING"); o && std::string(o) == "vertices-first")
+    opt.ordering = solve::Options::Ordering::VerticesFirst;
+  std::vector<std::string> names;
+  for (const auto& t : problem.terms()) names.push_back(t->name());
+  bool targetsReached = false;
+  lattice::Web probe = res.initial;
+  opt.callback = [&](const solve::IterationInfo& it) {
+    if (progress) progress(it, names);
+    if (job.solver.targets.empty() || !it.accepted) return true;
+    for (int v = 0; v < probe.V.rows(); ++v)
+      probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];
+    targetsReached = meetsTargets(analysis::measureQuality(probe, qreq), job.solver.targets);
+    return !targetsReached;
+  };
+  res.summary = solve::solveLevenbergMarquardt(problem, opt);
+  if (targetsReached) {
+    res.summary.termination = solve::Termination::Converged;
+    res.summary.message = "quality targets reached";
+  }
+  if (!res.summary.usable())
+    throw std::runtime_error("solver failed: " + res.summary.message);
+
+  res.web = res.initial;
+  res.web.V = problem.positions();
+  for (const PlaneOwner& o : planeOwners) {
+    auto& info = res.web.info[o.family - 1];
+    const auto& pls = L.polylines(o.family);
+    for (int k = 0; k < o.term->numPlanes(); ++k) {
+      const size_t idx = static_cast<size_t>(o.polylines[k] - pls.data());
+      info[idx].plane = o.term->plane(k, problem.x().data());
+    }
+  }
+  res.quality = analysis::measureQuality(res.web, qreq);
+  return res;
+}
+
+void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesystem::path& dir) {
+  io::OutputDir out(dir);
+  out.add("web.json", io::webToJson(r.web));
+  out.add("web.obj", io::webToObj(r.web));
+  out.add("quality.json", io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof,
+                                            lj.job.name));
+  out.add("report.md", io::reportMarkdown(r.quality, &r.initialQuality, &r.summary, &r.dof,
+                                          lj.job.name, lj.job.file.filename().string()));
+  out.commit();
+}
+
+}  // namespace hexweb::app

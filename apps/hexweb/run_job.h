@@ -1,0 +1,54 @@
+// The main job (ARCHITECTURE.md "Data flow of the main job"): job file -> reference ->
+// lattice and initial web -> Problem of terms -> Levenberg-Marquardt -> Web -> quality.
+// Shared by `hexweb run`, `hexweb check`, `hexweb dof` and the benchmarks.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+
+#include "io/job.h"
+#include "kernel/analysis/dof.h"
+#include "kernel/analysis/quality.h"
+#include "kernel/lattice/web.h"
+#include "kernel/reference/surface.h"
+#include "kernel/solve/levenberg_marquardt.h"
+
+namespace hexweb::app {
+
+// A job with its reference geometry loaded.
+struct LoadedJob {
+  io::JobSpec job;
+  std::unique_ptr<reference::Surface> surface;        // null for a boundary-only job
+  std::unique_ptr<reference::BoundaryCurve> boundary;  // null without boundary
+  double loadSeconds = 0.0;
+};
+
+struct RunResult {
+  lattice::Web initial;
+  lattice::Web web;
+  solve::Summary summary;
+  analysis::QualityReport initialQuality;
+  analysis::QualityReport quality;
+  analysis::DofCount dof;
+  double initSeconds = 0.0;
+};
+
+// Reads and validates the job and its reference files (io::InputError on bad input).
+LoadedJob loadJob(const std::filesystem::path& jobFile);
+// The lattice of the job's domain with its initial positions and per-polyline properties.
+// Throws io::InputError when the domain cannot be built (e.g. no interior vertex).
+lattice::Web initialWeb(const LoadedJob& job);
+// Sets web.info[*][*].properties from the job's properties.
+void assignProperties(const io::JobSpec& job, lattice::Web& web);
+analysis::QualityRequest qualityRequest(const LoadedJob& job);
+analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L);
+// Optimizes. `progress` receives each iteration (may be empty).
+RunResult runJob(const LoadedJob& job,
+                 const std::function<void(const solve::IterationInfo&,
+                                          const std::vector<std::string>& names)>& progress);
+// web.json, web.obj, quality.json, report.md into dir, all or nothing.
+void writeRunOutputs(const LoadedJob& job, const RunResult& result,
+                     const std::filesystem::path& dir);
+
+}  // namespace hexweb::app

@@ -1,0 +1,392 @@
+#include "io/job.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <numeric>
+
+#include "io/json_reader.h"
+
+namespace hexweb::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kFormat = "hexweb-job/1";
+constexpr long long kMaxVertices = 10'000'000;  // beyond this a job is a typo, not a design
+
+const std::vector<std::string> kDomains = {"footprint", "parallelogram", "hexagon", "triangle",
+                                           "cylinder"};
+const std::vector<std::string> kInitMethods = {"project", "pca-plane", "planar-web", "file"};
+const std::vector<std::string> kSurfaceExtensions = {".step", ".stp", ".iges", ".igs",
+                                                     ".brep", ".obj", ".stl",  ".ply"};
+const std::vector<std::string> kCurveExtensions = {".step", ".stp",  ".iges",
+                                                   ".igs",  ".brep", ".json"};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// A path from the job file, resolved against the job's folder; it must name a readable file
+// with one of `extensions` (case-insensitive).
+fs::path resolveFile(const JsonNode& node, const fs::path& baseDir,
+                     const std::vector<std::string>& extensions, const std::string& what) {
+  const std::string given = node.toNonEmptyString();
+  const fs::path p(given);
+  const std::string ext = lower(p.extension().string());
+  if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end())
+    node.fail(what + " (" + listChoices(extensions, false) + ")", node.json().dump());
+  const fs::path resolved = (p.is_relative() ? baseDir / p : p).lexically_normal();
+  std::error_code ec;
+  const auto status = fs::status(resolved, ec);
+  const std::string where = node.json().dump() + " (" + resolved.string() + ")";
+  if (!fs::exists(status)) node.fail("an existing file", where + " which does not exist");
+  if (!fs::is_regular_file(status)) node.fail("a regular file", where + " which is not a file");
+  std::ifstream in(resolved, std::ios::binary);
+  if (!in) node.fail("a readable file", where + " which cannot be opened: " + std::strerror(errno));
+  return resolved;
+}
+
+bool hasSurface(const JobSpec& job) { return !job.reference.surface.empty(); }
+bool hasBoundaryCurve(const JobSpec& job) { return !job.reference.boundary.empty(); }
+
+void readReference(const JsonNode& root, const fs::path& baseDir, JobSpec& job) {
+  const auto ref = root.find("reference");
+  if (!ref) root.failMissing("reference", "an object with a \"surface\" and/or a \"boundary\"");
+  ref->requireObject({"surface", "boundary", "mesh_tolerance"});
+  ReferenceSpec& r = job.reference;
+  if (const auto s = ref->find("surface"))
+    r.surface = resolveFile(*s, baseDir, kSurfaceExtensions, "a surface file");
+  if (const auto b = ref->find("boundary")) {
+    r.boundary = b->toNonEmptyString();
+    if (r.boundary == "surface-boundary") {
+      r.boundaryIsSurfaceBoundary = true;
+      if (r.surface.empty())
+        b->fail("a curve file (\"surface-boundary\" needs reference.surface)",
+                "\"surface-boundary\" without a surface");
+    } else {
+      r.boundaryFile =
+          resolveFile(*b, baseDir, kCurveExtensions, "\"surface-boundary\" or a curve file");
+    }
+  }
+  if (const auto t = ref->find("mesh_tolerance")) r.meshTolerance = t->toPositive();
+  if (r.surface.empty() && r.boundary.empty())
+    ref->fail("a \"surface\" and/or a \"boundary\"", "neither");
+}
+
+void readLattice(const JsonNode& root, JobSpec& job) {
+  const auto lat = root.find("lattice");
+  const std::string& method = job.init.method;
+  const bool fromFile = method == "file" || method == "planar-web";
+  if (!lat) {
+    if (fromFile) return;  // the lattice comes with the init file
+    root.failMissing("lattice", "an object with \"domain\" and its size");
+  }
+  if (fromFile)
+    lat->fail(
+        "no lattice block with init.method \"" + method + "\" (the lattice comes from init.file)",
+        "a lattice block");
+  lat->requireObject({"domain", "vertices", "edge", "size", "spacing"});
+  LatticeSpec& l = job.lattice;
+  if (const auto d = lat->find("domain")) l.domain = d->toChoice(kDomains);
+
+  const auto vertices = lat->find("vertices");
+  const auto edge = lat->find("edge");
+  const auto size = lat->find("size");
+  const auto spacing = lat->find("spacing");
+  if (l.domain == "footprint") {
+    if (size) size->fail("no size for domain \"footprint\" (use vertices or edge)", "a size");
+    if (spacing)
+      spacing->fail("no spacing for domain \"footprint\" (use edge)",
+                    describeJson(spacing->json()));
+    if (vertices && edge)
+      edge->fail("either lattice.vertices or lattice.edge for domain \"footprint\", not both",
+                 "both");
+    if (!vertices && !edge)
+      lat->failMissing("vertices", "lattice.vertices or lattice.edge for domain \"footprint\"");
+    if (vertices) l.vertices = vertices->toInt(7, kMaxVertices);
+    if (edge) l.edge = edge->toPositive();
+    return;
+  }
+
+  // Fixed-size domains: size has a shape per domain.
+  const std::string d = "\"" + l.domain + "\"";
+  if (vertices) vertices->fail("no vertices for domain " + d + " (use size)", "vertices");
+  if (edge) edge->fail("no edge for domain " + d + " (use size and spacing)", "edge");
+  std::string shape;
+  std::vector<int> minimum;
+  if (l.domain == "parallelogram")
+    shape = "[n1, n2] with n1, n2 >= 2", minimum = {2, 2};
+  else if (l.domain == "cylinder")
+    shape = "[around, rows] with around >= 3, rows >= 2", minimum = {3, 2};
+  else
+    shape = "[side] with side >= 2", minimum = {2};
+  const std::string expected = shape + " for domain " + d;
+  if (!size) lat->failMissing("size", expected);
+  if (!size->json().is_array() || size->size() != minimum.size()) size->failValue(expected);
+  l.size.clear();
+  for (size_t k = 0; k < minimum.size(); ++k)
+    l.size.push_back((*size)[k].toInt(minimum[k], 1'000'000, expected));
+  long long n = 0;
+  const long long s0 = l.size[0];
+  if (l.domain == "parallelogram" || l.domain == "cylinder")
+    n = s0 * l.size[1];
+  else if (l.domain == "hexagon")
+    n = 3 * s0 * s0 - 3 * s0 + 1;
+  else
+    n = s0 * (s0 + 1) / 2;
+  if (n > kMaxVertices)
+    size->fail("at most " + std::to_string(kMaxVertices) + " vertices",
+               size->json().dump() + " (" + std::to_string(n) + " vertices)");
+  if (spacing) {
+    if (l.domain == "cylinder")
+      spacing->fail("no spacing for domain \"cylinder\" (it starts on the reference)",
+                    describeJson(spacing->json()));
+    l.spacing = spacing->toPositive();
+  }
+}
+
+void readInit(const JsonNode& root, const fs::path& baseDir, JobSpec& job) {
+  InitSpec& init = job.init;
+  // Default: project when there is a surface to project onto, else the boundary's PCA plane.
+  init.method = hasSurface(job) ? "project" : "pca-plane";
+  const auto in = root.find("init");
+  if (in) {
+    in->requireObject({"method", "file"});
+    if (const auto m = in->find("method")) init.method = m->toChoice(kInitMethods);
+  }
+  const bool needsFile = init.method == "planar-web" || init.method == "file";
+  const auto file = in ? in->find("file") : std::nullopt;
+  if (needsFile) {
+    if (!file)
+      in->failMissing("file", init.method == "file" ? "a web.json file for init.method \"file\""
+                                                    : "a hexweb-planar/1 file for init.method "
+                                                      "\"planar-web\"");
+    init.file = resolveFile(*file, baseDir, {".json"}, "a .json file");
+  } else if (file) {
+    file->fail("no file for init.method \"" + init.method + "\"", file->json().dump());
+  }
+  const auto where = [&]() {
+    return in && in->has("method") ? *in->find("method")
+                                   : JsonNode(root.json(), root.file(), "init.method");
+  };
+  if (init.method == "project" && !hasSurface(job))
+    where().fail("a method other than \"project\" (it needs reference.surface)",
+                 "\"project\" and no surface");
+  if (init.method == "pca-plane" && !hasBoundaryCurve(job))
+    where().fail("a method other than \"pca-plane\" (it needs reference.boundary)",
+                 "\"pca-plane\" and no boundary");
+}
+
+// Two selections (every, offset) share a lattice index iff the offsets agree modulo
+// gcd(every1, every2) (Chinese remainder theorem).
+bool selectionsOverlap(const PropertySpec& a, const PropertySpec& b) {
+  const int g = std::gcd(a.every, b.every);
+  return ((a.offset - b.offset) % g + g) % g == 0;
+}
+
+std::string selectionText(const PropertySpec& p) {
+  return "every " + std::to_string(p.every) + ", offset " + std::to_string(p.offset);
+}
+
+void readProperties(const JsonNode& root, JobSpec& job) {
+  const auto props = root.find("properties");
+  if (!props) return;
+  props->requireArray();
+  for (size_t k = 0; k < props->size(); ++k) {
+    const JsonNode p = (*props)[k];
+    p.requireObject({"family", "property", "every", "offset", "weight"});
+    PropertySpec s;
+    s.family = p.get("family", "1, 2 or 3").toInt(1, 3, "1, 2 or 3");
+    s.property = p.get("property", "one of " + listChoices(polylineProperties()))
+                     .toChoice(polylineProperties());
+    if (const auto e = p.find("every")) s.every = e->toInt(1, std::numeric_limits<int>::max());
+    if (const auto o = p.find("offset"))
+      s.offset =
+          o->toInt(0, s.every - 1, "an integer >= 0 and < every (" + std::to_string(s.every) + ")");
+    if (const auto w = p.find("weight")) s.weight = w->toPositive();
+
+    for (size_t q = 0; q < job.properties.size(); ++q) {
+      const PropertySpec& o = job.properties[q];
+      if (o.family != s.family || !selectionsOverlap(o, s)) continue;
+      const std::string other = "properties[" + std::to_string(q) + "]";
+      if (o.property == s.property && o.every == s.every && o.offset == s.offset)
+        p.fail("one entry per family, property and selection",
+               "a repeat of " + other + " (family " + std::to_string(s.family) + ", " + s.property +
+                   ", " + selectionText(s) + ")");
+      const bool hv = (o.property == "horizontal" && s.property == "vertical") ||
+                      (o.property == "vertical" && s.property == "horizontal");
+      if (hv)
+        p.get("property", "")
+            .fail("a property compatible with " + other + " (" + o.property + " on family " +
+                      std::to_string(o.family) + ", " + selectionText(o) + ")",
+                  "\"" + s.property + "\" on overlapping polylines (" + selectionText(s) + ")");
+    }
+    job.properties.push_back(s);
+  }
+}
+
+void readFairing(const JsonNode& root, JobSpec& job) {
+  const auto fair = root.find("fairing");
+  if (!fair) {
+    job.fairing = {FairingSpec{}};  // {families [1,2,3], order 3, weight 0.01}
+    return;
+  }
+  fair->requireArray();
+  job.fairing.clear();
+  for (size_t k = 0; k < fair->size(); ++k) {
+    const JsonNode f = (*fair)[k];
+    f.requireObject({"family", "order", "weight"});
+    FairingSpec s;
+    if (const auto fam = f.find("family")) {
+      const std::string expected = "1, 2, 3 or a non-empty array of them";
+      s.families.clear();
+      if (fam->json().is_array()) {
+        fam->requireArray(1, expected);
+        for (size_t q = 0; q < fam->size(); ++q) {
+          const int r = (*fam)[q].toInt(1, 3, "1, 2 or 3");
+          if (std::find(s.families.begin(), s.families.end(), r) != s.families.end())
+            (*fam)[q].fail("each family once", "family " + std::to_string(r) + " again");
+          s.families.push_back(r);
+        }
+      } else {
+        s.families.push_back(fam->toInt(1, 3, expected));
+      }
+    }
+    if (const auto o = f.find("order")) s.order = o->toInt(2, 3, "2 or 3");
+    if (const auto w = f.find("weight")) s.weight = w->toPositive();
+    for (size_t q = 0; q < job.fairing.size(); ++q) {
+      const FairingSpec& o = job.fairing[q];
+      if (o.order != s.order) continue;
+      for (int r : s.families)
+        if (std::find(o.families.begin(), o.families.end(), r) != o.families.end())
+          f.fail("families not already faired with order " + std::to_string(s.order) +
+                     " by fairing[" + std::to_string(q) + "]",
+                 "family " + std::to_string(r) + " again");
+    }
+    job.fairing.push_back(std::move(s));
+  }
+}
+
+void readProximity(const JsonNode& root, JobSpec& job) {
+  const auto prox = root.find("proximity");
+  if (!prox) return;
+  prox->requireObject({"mode", "weight", "samples"});
+  ProximitySpec& p = job.proximity;
+  p.enabled = true;
+  if (const auto m = prox->find("mode"))
+    p.mode = m->toChoice({"web-to-reference", "reference-to-web"});
+  if (const auto w = prox->find("weight")) p.weight = w->toPositive();
+  if (const auto s = prox->find("samples")) {
+    if (p.mode != "reference-to-web")
+      s->fail("no samples for mode \"" + p.mode + "\" (they are for \"reference-to-web\")",
+              describeJson(s->json()));
+    p.samples = s->toInt(1, kMaxVertices);
+  }
+  if (!hasSurface(job))
+    prox->fail("no proximity term without reference.surface", "a proximity block");
+}
+
+void readBoundary(const JsonNode& root, JobSpec& job) {
+  const auto bnd = root.find("boundary");
+  if (!bnd) return;
+  bnd->requireObject({"mode", "weight", "samples"});
+  BoundarySpec& b = job.boundary;
+  b.enabled = true;
+  if (const auto m = bnd->find("mode")) b.mode = m->toChoice({"closest", "tangent"});
+  if (const auto w = bnd->find("weight")) b.weight = w->toPositive();
+  if (const auto s = bnd->find("samples")) {
+    if (b.mode != "closest")
+      s->fail("no samples for mode \"" + b.mode + "\" (they are for \"closest\")",
+              describeJson(s->json()));
+    b.samples = s->toInt(1, kMaxVertices);
+  }
+  if (!hasBoundaryCurve(job))
+    bnd->fail("no boundary term without reference.boundary", "a boundary block");
+}
+
+void readSolver(const JsonNode& root, JobSpec& job) {
+  const auto sol = root.find("solver");
+  if (!sol) return;
+  sol->requireObject({"max_iterations", "time_limit_s", "function_tolerance", "gradient_tolerance",
+                      "step_tolerance", "initial_lambda", "targets"});
+  SolverSpec& s = job.solver;
+  if (const auto v = sol->find("max_iterations")) s.maxIterations = v->toInt(1, 100'000'000);
+  if (const auto v = sol->find("time_limit_s")) s.timeLimitS = v->toPositive();
+  if (const auto v = sol->find("function_tolerance")) s.functionTolerance = v->toPositive();
+  if (const auto v = sol->find("gradient_tolerance")) s.gradientTolerance = v->toPositive();
+  if (const auto v = sol->find("step_tolerance")) s.stepTolerance = v->toPositive();
+  if (const auto v = sol->find("initial_lambda")) s.initialLambda = v->toPositive();
+  if (const auto t = sol->find("targets")) {
+    t->requireObject({"max_kappa_g", "planarity", "circularity", "fairness_ii", "fairness_iii",
+                      "proximity", "boundary"});
+    for (const char* f : {"max_kappa_g", "planarity", "circularity", "fairness_ii",
+                          "fairness_iii", "proximity", "boundary"})
+      if (const auto v = t->find(f)) s.targets.emplace_back(f, v->toPositive());
+  }
+}
+
+void readExport(const JsonNode& root, JobSpec& job) {
+  const auto ex = root.find("export");
+  if (!ex) return;
+  ex->requireObject({"step", "iges", "profiles"});
+  ExportSpec& e = job.exportSpec;
+  if (const auto v = ex->find("step")) e.step = v->toBool();
+  if (const auto v = ex->find("iges")) e.iges = v->toBool();
+  if (const auto pr = ex->find("profiles")) {
+    pr->requireObject({"depth", "thickness"});
+    ProfileSpec p;
+    if (const auto v = pr->find("depth")) p.depth = v->toPositive();
+    if (const auto v = pr->find("thickness")) p.thickness = v->toPositive();
+    e.profiles = p;
+  }
+}
+
+}  // namespace
+
+JobSpec parseJob(const std::string& text, const fs::path& file) {
+  const std::string name = file.string();
+  const Json doc = parseJsonText(text, name);
+  const JsonNode root(doc, name);
+  if (!doc.is_object())
+    root.failValue("a JSON object with \"format\": \"" + std::string(kFormat) + "\"");
+  // The format first: a web.json or sweep passed by mistake should say so, not list keys.
+  root.get("format", "\"" + std::string(kFormat) + "\"").toChoice({kFormat});
+  root.requireObject({"format", "name", "description", "units", "reference", "lattice", "init",
+                      "properties", "fairing", "proximity", "boundary", "solver", "export"});
+
+  JobSpec job;
+  job.file = fs::absolute(file).lexically_normal();
+  const fs::path baseDir = job.file.parent_path();
+  job.name = file.stem().string();
+  if (const auto n = root.find("name")) job.name = n->toNonEmptyString();
+  if (const auto d = root.find("description")) job.description = d->toString();
+  if (const auto u = root.find("units")) job.units = u->toChoice(knownUnits());
+
+  readReference(root, baseDir, job);
+  readInit(root, baseDir, job);
+  readLattice(root, job);
+  if (job.lattice.domain == "cylinder" && job.init.method == "pca-plane")
+    JsonNode(doc, name, "init.method")
+        .fail("\"project\" for domain \"cylinder\" (a closed cylinder cannot lie in a plane)",
+              "\"pca-plane\"");
+  readProperties(root, job);
+  readFairing(root, job);
+  readProximity(root, job);
+  readBoundary(root, job);
+  readSolver(root, job);
+  readExport(root, job);
+  return job;
+}
+
+JobSpec readJob(const fs::path& file) {
+  return parseJob(readTextFile(file, "a readable job file"), file);
+}
+
+}  // namespace hexweb::io

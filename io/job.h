@@ -1,0 +1,117 @@
+// Job file "hexweb-job/1" (ARCHITECTURE.md, File contracts): the parsed, validated form.
+// io::readJob checks everything a user can get wrong and throws io::InputError with a message
+// "FILE: json.path: what was expected, got what" on the first problem.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hexweb::io {
+
+// Bad user input: the message names the file and the field. Exit code 2 in apps.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ReferenceSpec {
+  std::filesystem::path surface;  // empty: no surface (a boundary-only job, paper Example 5)
+  // "surface-boundary", a curve file path (resolved against the job file), or empty.
+  std::string boundary;
+  bool boundaryIsSurfaceBoundary = false;
+  std::filesystem::path boundaryFile;  // when a file was given
+  double meshTolerance = 0.0;          // BRepMesh deflection; 0 = 1e-3 of the bbox diagonal
+};
+
+struct LatticeSpec {
+  // "footprint", "parallelogram", "hexagon", "triangle", "cylinder"
+  std::string domain = "footprint";
+  int vertices = 0;       // footprint: target vertex count (>= this many)
+  double edge = 0.0;      // footprint: edge length instead of vertices
+  std::vector<int> size;  // parallelogram [n1,n2]; hexagon/triangle [side]; cylinder [around, rows]
+  double spacing = 0.0;   // parallelogram/hexagon/triangle: edge length of the flat start (0 = fit)
+};
+
+struct InitSpec {
+  std::string method = "project";  // "project", "pca-plane", "planar-web", "file"
+  std::filesystem::path file;      // for "planar-web" and "file"
+};
+
+struct PropertySpec {
+  int family = 1;        // 1, 2, 3
+  std::string property;  // geodesic, planar, horizontal, vertical, circular
+  int every = 1;         // every k-th polyline
+  int offset = 0;        // starting at this index
+  double weight = 1.0;   // normalized weight w (> 0)
+};
+
+struct FairingSpec {
+  std::vector<int> families = {1, 2, 3};
+  int order = 3;  // 2 or 3
+  double weight = 0.01;
+};
+
+struct ProximitySpec {
+  bool enabled = false;
+  std::string mode = "web-to-reference";  // or "reference-to-web"
+  double weight = 1.0;
+  int samples = 0;  // reference-to-web: sample count (0 = 2 x #V)
+};
+
+struct BoundarySpec {
+  bool enabled = false;
+  std::string mode = "closest";  // or "tangent"
+  double weight = 1.0;
+  int samples = 0;  // closest: samples of the curve (0 = 4 x boundary vertices)
+};
+
+struct SolverSpec {
+  int maxIterations = 200;
+  double timeLimitS = 120.0;
+  double functionTolerance = 1e-9;  // relative decrease of the energy
+  double gradientTolerance = 1e-12;
+  double stepTolerance = 1e-10;  // relative to the bbox diagonal
+  double initialLambda = 1e-4;
+  // Stop as soon as every listed relative quality figure (quality.json names) is at or below
+  // its value, e.g. {"planarity": 0.009}. Empty: run to convergence.
+  std::vector<std::pair<std::string, double>> targets;
+};
+
+struct ProfileSpec {
+  double depth = 0.05;
+  double thickness = 0.01;
+};
+
+struct ExportSpec {
+  bool step = false;
+  bool iges = false;
+  std::optional<ProfileSpec> profiles;
+};
+
+struct JobSpec {
+  std::filesystem::path file;  // the job file itself (absolute)
+  std::string name;            // default: the job file's stem
+  std::string description;     // free text, not interpreted
+  std::string units = "m";
+  ReferenceSpec reference;
+  LatticeSpec lattice;
+  InitSpec init;
+  std::vector<PropertySpec> properties;
+  std::vector<FairingSpec> fairing;
+  ProximitySpec proximity;
+  BoundarySpec boundary;
+  SolverSpec solver;
+  ExportSpec exportSpec;
+};
+
+// Reads and validates a job file; relative paths are resolved against its folder and must exist.
+JobSpec readJob(const std::filesystem::path& file);
+// Same, from text already read (for sweeps and tests); `file` is used for messages and paths.
+JobSpec parseJob(const std::string& text, const std::filesystem::path& file);
+
+}  // namespace hexweb::io

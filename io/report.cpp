@@ -1,0 +1,160 @@
+#include "io/report.h"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace hexweb::io {
+
+namespace {
+
+using nlohmann::json;
+
+json figureJson(const analysis::Figure& f) {
+  if (!f.applies()) return nullptr;
+  json j = {{"absolute", *f.overall}, {"relative", *f.relative()}};
+  json fam = json::object();
+  for (int r = 0; r < 3; ++r)
+    if (f.family[r])
+      fam["L" + std::to_string(r + 1)] = {{"absolute", *f.family[r]},
+                                          {"relative", *f.family[r] * f.scale}};
+  if (!fam.empty()) j["per_family"] = fam;
+  return j;
+}
+
+json figuresJson(const analysis::QualityReport& q) {
+  json j = json::object();
+  for (const analysis::Figure* f : q.figures()) j[f->name] = figureJson(*f);
+  return j;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string cell(const analysis::Figure& f, bool relative) {
+  if (!f.applies()) return "–";
+  return num(relative ? *f.relative() : *f.overall);
+}
+
+const char* label(const std::string& name) {
+  if (name == "max_kappa_g") return "max κg";
+  if (name == "planarity") return "m_planar";
+  if (name == "circularity") return "m_circular";
+  if (name == "fairness_ii") return "m_fair,II";
+  if (name == "fairness_iii") return "m_fair,III";
+  if (name == "proximity") return "m_prox";
+  if (name == "boundary") return "m_bdry";
+  return name.c_str();
+}
+
+}  // namespace
+
+std::string qualityToJson(const analysis::QualityReport& q, const analysis::QualityReport* initial,
+                          const solve::Summary* summary, const analysis::DofCount* dof,
+                          const std::string& jobName) {
+  json j;
+  j["format"] = "hexweb-quality/1";
+  j["job"] = jobName;
+  j["vertices"] = q.numVertices;
+  j["triangles"] = q.numTriangles;
+  j["bbox_diagonal"] = q.bboxDiagonal;
+  j["mean_edge"] = q.meanEdge;
+  j["relative_means"] =
+      "lengths divided by bbox_diagonal, curvatures multiplied by it (web scaled to diagonal 1)";
+  j["figures"] = figuresJson(q);
+  if (initial) j["initial_figures"] = figuresJson(*initial);
+  if (summary) {
+    json s;
+    s["termination"] = solve::toString(summary->termination);
+    s["message"] = summary->message;
+    s["iterations"] = summary->iterations;
+    s["accepted_steps"] = summary->acceptedSteps;
+    s["variables"] = summary->numVariables;
+    s["residuals"] = summary->numResiduals;
+    s["nonzeros"] = summary->nonZeros;
+    s["initial_energy"] = summary->initialEnergy;
+    s["final_energy"] = summary->finalEnergy;
+    json terms = json::array();
+    for (size_t k = 0; k < summary->termNames.size(); ++k)
+      terms.push_back({{"term", summary->termNames[k]},
+                       {"initial", summary->initialTermEnergies[k]},
+                       {"final", summary->finalTermEnergies[k]}});
+    s["terms"] = terms;
+    s["time_s"] = {{"total", summary->timeTotal},       {"update", summary->timeUpdate},
+                   {"evaluate", summary->timeEvaluate}, {"assemble", summary->timeAssemble},
+                   {"analyze", summary->timeAnalyze},   {"factorize", summary->timeFactorize},
+                   {"solve", summary->timeSolve}};
+    j["solver"] = s;
+  }
+  if (dof) {
+    json d;
+    d["variables"] = dof->variables;
+    d["conditions"] = dof->conditions();
+    d["remaining"] = dof->remaining();
+    json lines = json::array();
+    for (const auto& l : dof->lines)
+      lines.push_back(
+          {{"property", l.what}, {"polylines", l.polylines}, {"conditions", l.conditions}});
+    d["by_property"] = lines;
+    j["dof"] = d;
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string dofText(const analysis::DofCount& dof) {
+  std::ostringstream o;
+  o << "variables (3 #V): " << dof.variables << "\n";
+  for (const auto& l : dof.lines)
+    o << "  " << l.what << ": " << l.conditions << " conditions on " << l.polylines
+      << " polylines\n";
+  o << "conditions: " << dof.conditions() << "\n";
+  o << "remaining d.o.f.: " << dof.remaining() << "\n";
+  return o.str();
+}
+
+std::string reportMarkdown(const analysis::QualityReport& q, const analysis::QualityReport* initial,
+                           const solve::Summary* summary, const analysis::DofCount* dof,
+                           const std::string& jobName, const std::string& jobFile) {
+  std::ostringstream o;
+  o << "# hexweb run: " << jobName << "\n\n";
+  o << "Job file `" << jobFile << "`; " << q.numVertices << " vertices, " << q.numTriangles
+    << " triangles, bounding-box diagonal " << num(q.bboxDiagonal) << ", mean edge "
+    << num(q.meanEdge) << ".\n\n";
+  o << "## Quality (paper Fig. 11 columns)\n\n";
+  o << "Relative figures: the web scaled to bounding-box diagonal 1.\n\n";
+  o << "| figure | relative | absolute | L1 | L2 | L3 |";
+  if (initial) o << " relative before |";
+  o << "\n|---|---|---|---|---|---|" << (initial ? "---|" : "") << "\n";
+  for (const analysis::Figure* f : q.figures()) {
+    if (!f->applies()) continue;
+    o << "| " << label(f->name) << " | " << cell(*f, true) << " | " << cell(*f, false);
+    for (int r = 0; r < 3; ++r) o << " | " << (f->family[r] ? num(*f->family[r] * f->scale) : "–");
+    if (initial) {
+      for (const analysis::Figure* g : initial->figures())
+        if (g->name == f->name) o << " | " << cell(*g, true);
+    }
+    o << " |\n";
+  }
+  if (summary) {
+    o << "\n## Solver\n\n";
+    o << "Levenberg-Marquardt: " << solve::toString(summary->termination) << " ("
+      << summary->message << ") after " << summary->iterations << " iterations ("
+      << summary->acceptedSteps << " accepted), " << num(summary->timeTotal) << " s; "
+      << summary->numVariables << " variables, " << summary->numResiduals << " residuals.\n\n";
+    o << "| term | energy before | energy after |\n|---|---|---|\n";
+    for (size_t k = 0; k < summary->termNames.size(); ++k)
+      o << "| " << summary->termNames[k] << " | " << num(summary->initialTermEnergies[k]) << " | "
+        << num(summary->finalTermEnergies[k]) << " |\n";
+    o << "\nTime per phase (s): update " << num(summary->timeUpdate) << ", evaluate "
+      << num(summary->timeEvaluate) << ", assemble " << num(summary->timeAssemble) << ", analyze "
+      << num(summary->timeAnalyze) << ", factorize " << num(summary->timeFactorize) << ", solve "
+      << num(summary->timeSolve) << ".\n";
+  }
+  if (dof) o << "\n## Degrees of freedom (paper Sec. 3.1-3.3)\n\n```\n" << dofText(*dof) << "```\n";
+  return o.str();
+}
+
+}  // namespace hexweb::io

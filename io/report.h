@@ -1,0 +1,22 @@
+// quality.json ("hexweb-quality/1") and report.md of a run: the Fig. 11 columns (absolute and
+// relative, per family), the solver summary and the d.o.f. count.
+#pragma once
+
+#include <string>
+
+#include "kernel/analysis/dof.h"
+#include "kernel/analysis/quality.h"
+#include "kernel/solve/levenberg_marquardt.h"
+
+namespace hexweb::io {
+
+// Optional parts may be null.
+std::string qualityToJson(const analysis::QualityReport& q, const analysis::QualityReport* initial,
+                          const solve::Summary* summary, const analysis::DofCount* dof,
+                          const std::string& jobName);
+std::string reportMarkdown(const analysis::QualityReport& q, const analysis::QualityReport* initial,
+                           const solve::Summary* summary, const analysis::DofCount* dof,
+                           const std::string& jobName, const std::string& jobFile);
+std::string dofText(const analysis::DofCount& dof);
+
+}  // namespace hexweb::io

@@ -1,0 +1,8 @@
+# io/ sources, one list per part (kept apart so that parts can be worked on independently).
+set(HEXWEB_IO_JOB_SOURCES job.cpp json_reader.cpp web_io.cpp output_dir.cpp)
+set(HEXWEB_IO_REFERENCE_SOURCES reference_io.cpp) # reference_io.cpp
+set(HEXWEB_IO_PLANAR_SOURCES planar_file.cpp)
+set(HEXWEB_IO_CAD_SOURCES)       # cad export
+set(HEXWEB_IO_REPORT_SOURCES report.cpp)
+set(HEXWEB_IO_SOURCES ${HEXWEB_IO_JOB_SOURCES} ${HEXWEB_IO_REFERENCE_SOURCES}
+    ${HEXWEB_IO_PLANAR_SOURCES} ${HEXWEB_IO_CAD_SOURCES} ${HEXWEB_IO_REPORT_SOURCES})

@@ -1,0 +1,244 @@
+#include "kernel/analysis/quality.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hexweb::analysis {
+
+namespace {
+
+double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+bool has(const lattice::PolylineInfo& info, const char* p) {
+  return std::find(info.properties.begin(), info.properties.end(), p) != info.properties.end();
+}
+
+void raise(Figure& f, int r, double value) {
+  auto& slot = f.family[r];
+  slot = slot ? std::max(*slot, value) : value;
+  f.overall = f.overall ? std::max(*f.overall, value) : value;
+}
+
+std::vector<Eigen::Vector3d> pointsOf(const lattice::Polyline& pl, const Eigen::MatrixX3d& V) {
+  std::vector<Eigen::Vector3d> p;
+  for (int v : pl.vertices) p.push_back(V.row(v).transpose());
+  return p;
+}
+
+}  // namespace
+
+std::optional<double> Figure::relative() const {
+  if (!overall) return std::nullopt;
+  return *overall * scale;
+}
+
+double geodesicCurvature(const lattice::Lattice& L, const Eigen::MatrixX3d& V, int v, int r) {
+  const auto ring = L.ring(v);
+  std::array<Eigen::Vector3d, 6> e;
+  for (int k = 0; k < 6; ++k) e[k] = (V.row(ring[k]) - V.row(v)).transpose();
+  std::array<double, 6> w;
+  for (int k = 0; k < 6; ++k) w[k] = angleBetween(e[k], e[(k + 1) % 6]);
+  const int a = r - 1;  // e_r
+  const double plus = w[a] + w[(a + 1) % 6] + w[(a + 2) % 6];
+  const double minus = w[(a + 3) % 6] + w[(a + 4) % 6] + w[(a + 5) % 6];
+  return std::abs(plus - minus) / (e[a].norm() + e[(a + 3) % 6].norm());
+}
+
+double planarityOf(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 4) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) C += (p - mean) * (p - mean).transpose();
+  const Eigen::Vector3d n =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0).normalized();
+  double m = 0.0;
+  for (const auto& p : points) m = std::max(m, std::abs(n.dot(p - mean)));
+  return m;
+}
+
+double horizontalityOf(const std::vector<Eigen::Vector3d>& points) {
+  if (points.empty()) return 0.0;
+  double z = 0.0;
+  for (const auto& p : points) z += p.z();
+  z /= static_cast<double>(points.size());
+  double m = 0.0;
+  for (const auto& p : points) m = std::max(m, std::abs(p.z() - z));
+  return m;
+}
+
+double verticalityOf(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 3) return 0.0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p.head<2>();
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) C += (p.head<2>() - mean) * (p.head<2>() - mean).transpose();
+  const Eigen::Vector2d n =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvectors().col(0).normalized();
+  double m = 0.0;
+  for (const auto& p : points) m = std::max(m, std::abs(n.dot(p.head<2>() - mean)));
+  return m;
+}
+
+double circularityOf(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 4) return 0.0;
+  // Least-squares plane (PCA) and Pratt's algebraic circle fit [Pra87] of the projections,
+  // computed here from the points alone so that the figure checks the optimizer's own fit.
+  const double n = static_cast<double>(points.size());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= n;
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) C += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  const Eigen::Vector3d e3 = es.eigenvectors().col(0).normalized();
+  const Eigen::Vector3d e1 = es.eigenvectors().col(2).normalized();
+  const Eigen::Vector3d e2 = e3.cross(e1);
+  std::vector<Eigen::Vector2d> xi;
+  double rho = 0.0, m = 0.0;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p - mean;
+    m = std::max(m, std::abs(e3.dot(d)));
+    xi.emplace_back(e1.dot(d), e2.dot(d));
+    rho = std::max(rho, xi.back().norm());
+  }
+  if (!(rho > 0.0)) return m;
+  // min bᵀMb s.t. bᵀBb = b1² + b2² − 4b0b3 = 1, coordinates scaled by 1/ρ: M b = η B b.
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  for (const auto& s : xi) {
+    const Eigen::Vector2d t = s / rho;
+    const Eigen::Vector4d w(t.squaredNorm(), t.x(), t.y(), 1.0);
+    M += w * w.transpose();
+  }
+  Eigen::Matrix4d B = Eigen::Matrix4d::Zero(), Binv = Eigen::Matrix4d::Zero();
+  B(0, 3) = B(3, 0) = -2.0;
+  B(1, 1) = B(2, 2) = Binv(1, 1) = Binv(2, 2) = 1.0;
+  Binv(0, 3) = Binv(3, 0) = -0.5;
+  const Eigen::EigenSolver<Eigen::Matrix4d> eig(Binv * M);
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector4d b(0.0, 1.0, 0.0, 0.0);
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector4d v = eig.eigenvectors().col(k).real();
+    const double s = v.dot(B * v);
+    if (!(s > 1e-12 * v.squaredNorm())) continue;
+    if (const double eta = v.dot(M * v) / s; eta < best) {
+      best = eta;
+      b = v / std::sqrt(s);
+    }
+  }
+  // Distance of a point to the circle [f_b = 0] with b1² + b2² − 4b0b3 = 1: with
+  // f = b0(ρ² − r²), | |ξ − c| − r | = 2|f| / (1 + sqrt(1 + 4b0 f)), exact for circles and,
+  // with b0 = 0, for straight lines (no cancellation for huge radii).
+  for (const auto& s : xi) {
+    const Eigen::Vector2d t = s / rho;
+    const double f = b[0] * t.squaredNorm() + b[1] * t.x() + b[2] * t.y() + b[3];
+    const double d = 2.0 * std::abs(f) / (1.0 + std::sqrt(std::max(0.0, 1.0 + 4.0 * b[0] * f)));
+    m = std::max(m, rho * d);
+  }
+  return m;
+}
+
+QualityReport measureQuality(const lattice::Web& web, const QualityRequest& request) {
+  QualityReport q;
+  const lattice::Lattice& L = web.lattice;
+  const Eigen::MatrixX3d& V = web.V;
+  q.numVertices = L.numVertices();
+  q.numTriangles = static_cast<int>(L.triangles().size());
+  if (q.numVertices == 0) return q;
+  q.bboxDiagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const double D = q.bboxDiagonal > 0.0 ? q.bboxDiagonal : 1.0;
+  q.kappaG.name = "max_kappa_g";
+  q.kappaG.scale = D;  // curvature of the web scaled to diagonal 1
+  q.planarity.name = "planarity";
+  q.circularity.name = "circularity";
+  q.fairnessII.name = "fairness_ii";
+  q.fairnessIII.name = "fairness_iii";
+  q.proximity.name = "proximity";
+  q.boundary.name = "boundary";
+  for (Figure* f : {&q.planarity, &q.circularity, &q.fairnessII, &q.fairnessIII, &q.proximity,
+                    &q.boundary})
+    f->scale = 1.0 / D;
+
+  double edgeSum = 0.0;
+  long edgeCount = 0;
+  for (int r = 1; r <= 3; ++r) {
+    for (const auto& e : L.edges(r)) {
+      edgeSum += (V.row(e[0]) - V.row(e[1])).norm();
+      ++edgeCount;
+    }
+    const auto& pls = L.polylines(r);
+    const auto& info = web.info[r - 1];
+    const auto& orders = request.fairingOrders[r - 1];
+    const bool fair2 = std::count(orders.begin(), orders.end(), 2) > 0;
+    const bool fair3 = std::count(orders.begin(), orders.end(), 3) > 0;
+    for (size_t k = 0; k < pls.size(); ++k) {
+      const lattice::Polyline& pl = pls[k];
+      const int n = static_cast<int>(pl.vertices.size());
+      const auto at = [&](int s) { return V.row(pl.vertices[((s % n) + n) % n]).transpose(); };
+      if (fair2 || fair3) {
+        const int stencils2 = pl.closed ? n : n - 2, stencils3 = pl.closed ? (n >= 4 ? n : 0) : n - 3;
+        if (fair2)
+          for (int s = 0; s < stencils2; ++s)
+            raise(q.fairnessII, r - 1, (at(s) - 2.0 * at(s + 1) + at(s + 2)).norm());
+        if (fair3)
+          for (int s = 0; s < stencils3; ++s)
+            raise(q.fairnessIII, r - 1,
+                  (at(s) - 3.0 * at(s + 1) + 3.0 * at(s + 2) - at(s + 3)).norm());
+      }
+      if (k >= info.size()) continue;
+      const auto pts = pointsOf(pl, V);
+      if (has(info[k], "planar")) raise(q.planarity, r - 1, planarityOf(pts));
+      if (has(info[k], "horizontal")) raise(q.planarity, r - 1, horizontalityOf(pts));
+      if (has(info[k], "vertical")) raise(q.planarity, r - 1, verticalityOf(pts));
+      if (has(info[k], "circular")) raise(q.circularity, r - 1, circularityOf(pts));
+      if (has(info[k], "geodesic"))
+        for (int v : pl.vertices)
+          if (L.isInterior(v)) raise(q.kappaG, r - 1, geodesicCurvature(L, V, v, r));
+    }
+  }
+  q.meanEdge = edgeCount ? edgeSum / static_cast<double>(edgeCount) : 0.0;
+
+  if (request.surface) {
+    const double m = tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, q.numVertices, 128), 0.0,
+        [&](const tbb::blocked_range<int>& rg, double acc) {
+          for (int v = rg.begin(); v < rg.end(); ++v)
+            acc = std::max(acc, request.surface->closest(V.row(v).transpose()).distance);
+          return acc;
+        },
+        [](double a, double b) { return std::max(a, b); });
+    q.proximity.overall = m;
+  }
+  if (request.boundary && !L.boundaryLoops().empty()) {
+    // The web boundary: the longest boundary loop (the outer one on a disk).
+    const auto& loop = *std::max_element(
+        L.boundaryLoops().begin(), L.boundaryLoops().end(),
+        [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const auto samples = request.boundary->sampleUniform(request.boundarySamples);
+    double m = 0.0;
+    for (const auto& x : samples) {
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < loop.size(); ++k) {
+        const Eigen::Vector3d a = V.row(loop[k]).transpose();
+        const Eigen::Vector3d b = V.row(loop[(k + 1) % loop.size()]).transpose();
+        const Eigen::Vector3d ab = b - a;
+        const double t = std::clamp((x - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+        best = std::min(best, (a + t * ab - x).norm());
+      }
+      m = std::max(m, best);
+    }
+    q.boundary.overall = m;
+  }
+  return q;
+}
+
+}  // namespace hexweb::analysis

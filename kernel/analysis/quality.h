@@ -1,0 +1,67 @@
+// The quality figures of the paper's Fig. 11, defined in ARCHITECTURE.md ("Definitions of the
+// reported quality"): absolute values and relative ones (web scaled to bounding-box diagonal 1:
+// lengths are divided by the diagonal, curvatures multiplied by it), per family and overall.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kernel/lattice/web.h"
+#include "kernel/reference/surface.h"
+
+namespace hexweb::analysis {
+
+// One column: per family (absent where it does not apply) and the max over families.
+struct Figure {
+  std::string name;                          // "planarity", "fairness_iii", ...
+  std::array<std::optional<double>, 3> family;  // absolute, per family 1..3
+  std::optional<double> overall;             // absolute, max over families / global
+  std::optional<double> relative() const;    // filled by QualityReport
+  double scale = 1.0;                        // relative = absolute · scale
+  bool applies() const { return overall.has_value(); }
+};
+
+struct QualityReport {
+  int numVertices = 0;
+  int numTriangles = 0;
+  double bboxDiagonal = 0.0;
+  double meanEdge = 0.0;
+  Figure kappaG;        // max κg of polylines asked to be geodesic
+  Figure planarity;     // planar, horizontal and vertical polylines (see definitions)
+  Figure circularity;
+  Figure fairnessII;    // of faired families of order 2
+  Figure fairnessIII;   // of faired families of order 3
+  Figure proximity;     // max distance of web vertices to the reference
+  Figure boundary;      // max distance of boundary-curve samples to the web boundary
+  std::vector<const Figure*> figures() const {
+    return {&kappaG, &planarity, &circularity, &fairnessII, &fairnessIII, &proximity, &boundary};
+  }
+};
+
+// What was asked of the web, so that each figure is measured where it applies.
+struct QualityRequest {
+  // Per family: the fairing orders applied (2 and/or 3).
+  std::array<std::vector<int>, 3> fairingOrders;
+  const reference::Surface* surface = nullptr;
+  const reference::BoundaryCurve* boundary = nullptr;
+  int boundarySamples = 2000;
+};
+
+// Figures of `web`: polylines are judged by web.info[r][k].properties.
+QualityReport measureQuality(const lattice::Web& web, const QualityRequest& request);
+
+// κg at interior vertex v for family r (1..3): |θ₊ - θ₋| / (|e_r| + |e_{r+3}|).
+double geodesicCurvature(const lattice::Lattice& L, const Eigen::MatrixX3d& V, int v, int r);
+// Max distance of points to their least-squares plane (PCA).
+double planarityOf(const std::vector<Eigen::Vector3d>& points);
+// Max |z - mean z|.
+double horizontalityOf(const std::vector<Eigen::Vector3d>& points);
+// Max xy-distance to the least-squares line of the xy projections.
+double verticalityOf(const std::vector<Eigen::Vector3d>& points);
+// Max over the points of the distance to the least-squares plane and of | |p' − c| − r | of
+// the Pratt circle fitted to the projections p' (a straight line is a circle: its deviation).
+double circularityOf(const std::vector<Eigen::Vector3d>& points);
+
+}  // namespace hexweb::analysis

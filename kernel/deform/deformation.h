@@ -1,0 +1,122 @@
+// Interactive deformation of a continuous planar web (paper Sec. 4): minimize eq. 12,
+//   f = λ_fair f_fair + Σ_{i=1}^{M+N} w_i ‖x(u_i,v_i) − t_i‖²,
+// over the control points of the three curves, subject to the Cor. 4 constraints
+// sign·det(Δp_j¹, Δp_k², Δp_l³) >= ε, by SQP (NLopt LD_SLSQP) with analytic gradients.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kernel/planar/cor4_constraints.h"
+#include "kernel/planar/planar_web_surface.h"
+
+namespace hexweb::deform {
+
+// A dragged point: x(uv) should move to `point`.
+struct Target {
+  std::array<double, 2> uv{0.0, 0.0};
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+// δ of the auxiliary weights w_i = ω(δ_i) (paper Sec. 4).
+enum class WeightMode {
+  kParametric,  // δ_i = min_j ‖(u_i,v_i) − (u_j,v_j)‖ over the dragged points
+  kEuclidean,   // δ_i = min_j ‖x*(u_i,v_i) − x*(u_j,v_j)‖ on the initial web
+};
+
+struct Options {
+  // How δ is measured for the auxiliary weights.
+  WeightMode weightMode = WeightMode::kEuclidean;
+  // ω(δ) = (α δ_red + β (1 − δ_red))², δ_red in [0,1]: the farthest auxiliary points get α²,
+  // the nearest β² (0 <= β <= α <= 1; the paper uses β << α).
+  double alpha = 0.5;
+  double beta = 0.02;
+  // N auxiliary targets t_i = x*(u_i,v_i): an nu by nv grid over the (u,v) box of the
+  // domain, kept inside the domain.
+  std::array<int, 2> auxiliary{7, 7};
+  // Fine regular sample for f_fair: an n by n grid over the domain box (kept inside).
+  std::array<int, 2> fairingSamples{49, 49};
+  // 2: f_fair,II, 3: f_fair,III (paper Sec. 3), over the three families of the sample.
+  int fairingOrder = 3;
+  // Normalized fairing weight: λ_fair = fairingWeight / (number of fairing summands).
+  double fairingWeight = 1.0;
+  // Cor. 4 margin ε (length³); 0 = automatic, 0.1 × the smallest sign·det of the initial web.
+  double epsilon = 0.0;
+  // Limits of the SQP: objective evaluations, wall time, relative decrease of f.
+  int maxEvaluations = 500;
+  double timeLimitS = 30.0;
+  double relativeTolerance = 1e-10;
+  // Run SQP in coordinates where the Gauss-Newton Hessian of eq. 12 at the start is the
+  // identity (a linear change of the pole variables; cuts SLSQP iterations several-fold).
+  bool precondition = true;
+  // With precondition: each preconditioned variable stays within stepBound·sqrt(2 f(x0)) of
+  // the start (the Gauss-Newton step length is about sqrt(2 f(x0))); 0 = unbounded.
+  double stepBound = 2;
+
+  // False with a reason for out-of-range values.
+  bool isValid(std::string* error) const;
+};
+
+struct Summary {
+  std::string termination;  // NLopt result: "ftol_reached", "xtol_reached", "maxeval_reached", ...
+  std::string message;      // one line for humans
+  bool success = false;     // converged or stopped by a limit, result satisfies Cor. 4
+  int evaluations = 0;      // objective evaluations (SLSQP iterations incl. line search)
+  double timeS = 0.0;
+  double setupTimeS = 0.0;
+  double initialEnergy = 0.0;
+  double finalEnergy = 0.0;
+  double epsilon = 0.0;
+  int numConstraints = 0;
+  double minConstraintMargin = 0.0;     // min over triples of sign·det − ε at the result
+  bool constraintsSatisfied = false;    // sign·det >= ε·(1 − 1e-6) for every triple
+  std::vector<double> targetDistances;  // ‖x(u_i,v_i) − t_i‖, dragged targets, at the result
+  double maxAuxiliaryDisplacement = 0.0;  // over all auxiliary points
+  double maxFarDisplacement = 0.0;        // over auxiliary points with δ_red >= 0.5
+};
+
+// Prepared once (bases at every sample, weights, constraints); solve() can run repeatedly.
+class Deformation {
+ public:
+  // Throws std::invalid_argument for invalid options, no dragged targets, a target outside the
+  // domain, or an initial web that violates Cor. 4 (no feasible start).
+  Deformation(const planar::PlanarWebSurface& initial, const planar::ParameterDomain& domain,
+              std::vector<Target> targets, const Options& options);
+  ~Deformation();
+  Deformation(Deformation&&) noexcept;
+
+  // Runs SLSQP from the initial poles; returns the deformed web.
+  planar::PlanarWebSurface solve(Summary* summary) const;
+
+  // Eq. 12 at pole vector x (PlanarWebSurface::poleVector layout); fills `grad` if non-null.
+  double energy(const Eigen::VectorXd& x, Eigen::VectorXd* grad) const;
+  // Gauss-Newton Hessian 2 Σ (∂r/∂x)ᵀ W (∂r/∂x) of eq. 12 at x (the preconditioner's H).
+  Eigen::MatrixXd gaussNewtonHessian(const Eigen::VectorXd& x) const;
+  // Constraint values ε − sign·det (<= 0 is feasible) and their m by n Jacobian.
+  Eigen::VectorXd constraintValues(const Eigen::VectorXd& x, Eigen::MatrixXd* jacobian) const;
+
+  const planar::Cor4Constraints& constraints() const;
+  double epsilon() const;
+  // w_i of the M dragged then N auxiliary targets.
+  const std::vector<double>& weights() const;
+  // All M+N target (u,v) and points.
+  const std::vector<Target>& allTargets() const;
+  int numDragged() const;
+  int numFairingSamples() const;
+  int numFairingSummands() const;
+  // Reduced distances δ_red of the auxiliary points.
+  const std::vector<double>& reducedDistances() const;
+
+  // Implementation state (public only so that the NLopt callbacks can name it).
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+const char* toString(WeightMode mode);
+
+}  // namespace hexweb::deform

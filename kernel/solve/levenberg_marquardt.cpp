@@ -1,0 +1,431 @@
+#include "kernel/solve/levenberg_marquardt.h"
+
+#include "kernel/solve/sparse_cholesky.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace hexweb::solve {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// Residual and Jacobian storage of one term, with the positions of its blocks' column pairs
+// in the values of the upper triangle of JᵀJ.
+struct TermBuffers {
+  std::vector<int> rOffset, jOffset, pOffset;  // per block
+  std::vector<double> r, J;
+  std::vector<int> pos;  // per block, numCols² entries: index into H values or -1 (lower part)
+};
+
+class NormalEquations {
+ public:
+  explicit NormalEquations(const Problem& problem) : problem_(problem) {
+    const int n = problem.numVariables();
+    std::vector<std::vector<int>> rowsOfCol(n);
+    for (int c = 0; c < n; ++c) rowsOfCol[c].push_back(c);
+    auto addPair = [&](int a, int b) {
+      if (a > b) std::swap(a, b);
+      rowsOfCol[b].push_back(a);
+    };
+    std::vector<std::pair<int, int>> pairs;
+    for (const auto& t : problem.terms()) {
+      for (int b = 0; b < t->numBlocks(); ++b) {
+        const int* c = t->cols(b);
+        for (int p = 0; p < t->numCols(b); ++p)
+          for (int q = p + 1; q < t->numCols(b); ++q) addPair(c[p], c[q]);
+      }
+      if (t->dynamic()) {
+        pairs.clear();
+        t->potentialPairs(pairs);
+        for (const auto& [a, b] : pairs) addPair(a, b);
+      }
+    }
+    std::vector<Eigen::Triplet<double>> trip;
+    for (int c = 0; c < n; ++c) {
+      auto& rows = rowsOfCol[c];
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+      for (int r : rows) trip.emplace_back(r, c, 0.0);
+    }
+    H_.resize(n, n);
+    H_.setFromTriplets(trip.begin(), trip.end());
+    H_.makeCompressed();
+    diagPos_.resize(n);
+    for (int c = 0; c < n; ++c) diagPos_[c] = find(c, c);
+    buffers_.resize(problem.terms().size());
+    for (size_t k = 0; k < problem.terms().size(); ++k) layout(k);
+  }
+
+  // Recomputes storage and pair positions of term k (after a dynamic term's update()).
+  void layout(size_t k) {
+    const Term& t = *problem_.terms()[k];
+    TermBuffers& tb = buffers_[k];
+    const int nb = t.numBlocks();
+    tb.rOffset.resize(nb + 1);
+    tb.jOffset.resize(nb + 1);
+    tb.pOffset.resize(nb + 1);
+    tb.rOffset[0] = tb.jOffset[0] = tb.pOffset[0] = 0;
+    for (int b = 0; b < nb; ++b) {
+      tb.rOffset[b + 1] = tb.rOffset[b] + t.rows(b);
+      tb.jOffset[b + 1] = tb.jOffset[b] + t.rows(b) * t.numCols(b);
+      tb.pOffset[b + 1] = tb.pOffset[b] + t.numCols(b) * t.numCols(b);
+    }
+    tb.r.resize(tb.rOffset[nb]);
+    tb.J.resize(tb.jOffset[nb]);
+    tb.pos.resize(tb.pOffset[nb]);
+    tbb::parallel_for(tbb::blocked_range<int>(0, nb, 256), [&](const tbb::blocked_range<int>& rg) {
+      for (int b = rg.begin(); b < rg.end(); ++b) {
+        const int* c = t.cols(b);
+        const int m = t.numCols(b);
+        for (int p = 0; p < m; ++p)
+          for (int q = 0; q < m; ++q) {
+            int& slot = tb.pos[tb.pOffset[b] + p * m + q];
+            slot = c[p] <= c[q] ? find(c[p], c[q]) : -1;
+            if (c[p] <= c[q] && slot < 0)
+              throw std::logic_error(t.name() + ": block couples a pair it did not declare");
+          }
+      }
+    });
+  }
+
+  // Evaluates all blocks at x. Returns false on a non-finite value.
+  bool evaluate(const Eigen::VectorXd& x) {
+    bool finite = true;
+    for (size_t k = 0; k < buffers_.size(); ++k) {
+      const Term& t = *problem_.terms()[k];
+      TermBuffers& tb = buffers_[k];
+      // NaN-fill so that a block that forgets an entry is caught (Ceres' habit).
+      std::fill(tb.J.begin(), tb.J.end(), std::numeric_limits<double>::quiet_NaN());
+      const bool ok = tbb::parallel_reduce(
+          tbb::blocked_range<int>(0, t.numBlocks(), 256), true,
+          [&](const tbb::blocked_range<int>& rg, bool acc) {
+            for (int b = rg.begin(); b < rg.end(); ++b) {
+              t.evaluateBlock(b, x.data(), &tb.r[tb.rOffset[b]], &tb.J[tb.jOffset[b]]);
+              for (int i = tb.rOffset[b]; i < tb.rOffset[b + 1]; ++i) acc &= std::isfinite(tb.r[i]);
+              for (int i = tb.jOffset[b]; i < tb.jOffset[b + 1]; ++i) acc &= std::isfinite(tb.J[i]);
+            }
+            return acc;
+          },
+          [](bool a, bool b) { return a && b; });
+      finite = finite && ok;
+    }
+    return finite;
+  }
+
+  // H = Σ w JᵀJ (upper), g = Σ w Jᵀr, from the last evaluate().
+  void assemble(Eigen::VectorXd& g) {
+    double* h = H_.valuePtr();
+    std::fill(h, h + H_.nonZeros(), 0.0);
+    g.setZero(problem_.numVariables());
+    for (size_t k = 0; k < buffers_.size(); ++k) {
+      const Term& t = *problem_.terms()[k];
+      const TermBuffers& tb = buffers_[k];
+      const double w = t.weight();
+      for (int b = 0; b < t.numBlocks(); ++b) {
+        const int m = t.numCols(b), rows = t.rows(b);
+        const int* c = t.cols(b);
+        const double* J = &tb.J[tb.jOffset[b]];
+        const double* r = &tb.r[tb.rOffset[b]];
+        const int* pos = &tb.pos[tb.pOffset[b]];
+        for (int p = 0; p < m; ++p) {
+          double gp = 0.0;
+          for (int i = 0; i < rows; ++i) gp += J[i * m + p] * r[i];
+          g[c[p]] += w * gp;
+          for (int q = 0; q < m; ++q) {
+            const int s = pos[p * m + q];
+            if (s < 0) continue;
+            double hpq = 0.0;
+            for (int i = 0; i < rows; ++i) hpq += J[i * m + p] * J[i * m + q];
+            h[s] += w * hpq;
+          }
+        }
+      }
+    }
+  }
+
+  Eigen::SparseMatrix<double>& H() { return H_; }
+  const std::vector<int>& diagPos() const { return diagPos_; }
+
+ private:
+  int find(int row, int col) const {
+    const int* begin = H_.innerIndexPtr() + H_.outerIndexPtr()[col];
+    const int* end = H_.innerIndexPtr() + H_.outerIndexPtr()[col + 1];
+    const int* it = std::lower_bound(begin, end, row);
+    return (it != end && *it == row) ? static_cast<int>(it - H_.innerIndexPtr()) : -1;
+  }
+
+  const Problem& problem_;
+  Eigen::SparseMatrix<double> H_;
+  std::vector<int> diagPos_;
+  std::vector<TermBuffers> buffers_;
+};
+
+double total(const std::vector<double>& e) {
+  double s = 0.0;
+  for (double v : e) s += v;
+  return s;
+}
+
+}  // namespace
+
+const char* toString(Termination t) {
+  switch (t) {
+    case Termination::Converged: return "converged";
+    case Termination::MaxIterations: return "max-iterations";
+    case Termination::TimeLimit: return "time-limit";
+    case Termination::NoProgress: return "no-progress";
+    case Termination::UserStopped: return "user-stopped";
+    case Termination::Failure: return "failure";
+  }
+  return "?";
+}
+
+bool Options::isValid(std::string* message) const {
+  auto fail = [&](const char* m) {
+    if (message) *message = m;
+    return false;
+  };
+  if (maxIterations < 1) return fail("max_iterations: expected >= 1");
+  if (!(timeLimitS > 0.0) || !std::isfinite(timeLimitS)) return fail("time_limit_s: expected > 0");
+  if (!(functionTolerance >= 0.0)) return fail("function_tolerance: expected >= 0");
+  if (!(gradientTolerance >= 0.0)) return fail("gradient_tolerance: expected >= 0");
+  if (!(stepTolerance >= 0.0)) return fail("step_tolerance: expected >= 0");
+  if (!(initialLambda > 0.0) || !std::isfinite(initialLambda))
+    return fail("initial_lambda: expected > 0");
+  if (maxRejected < 1) return fail("max_rejected: expected >= 1");
+  if (maxStalled < 1) return fail("max_stalled: expected >= 1");
+  return true;
+}
+
+Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
+  Summary s;
+  const auto t0 = Clock::now();
+  std::string why;
+  if (!options.isValid(&why)) {
+    s.message = "invalid solver options: " + why;
+    return s;
+  }
+  for (const auto& t : problem.terms()) {
+    s.termNames.push_back(t->name());
+    s.numResiduals += t->numResiduals();
+  }
+  s.numVariables = problem.numVariables();
+  Eigen::VectorXd& x = problem.x();
+  if (!x.allFinite()) {
+    s.message = "initial variables are not finite";
+    return s;
+  }
+
+  auto tick = Clock::now();
+  auto lap = [&](double& bucket) {
+    const auto now = Clock::now();
+    bucket += seconds(tick, now);
+    tick = now;
+  };
+  auto updateTerms = [&](const Eigen::VectorXd& at) {
+    for (const auto& t : problem.terms()) t->update(at.data());
+  };
+
+  updateTerms(x);
+  lap(s.timeUpdate);
+  NormalEquations ne(problem);
+  s.nonZeros = ne.H().nonZeros();
+  SparseCholesky llt;
+  std::vector<int> sets;
+  SparseCholesky::Ordering ordering = SparseCholesky::Ordering::Auto;
+  if (options.ordering == Options::Ordering::VerticesFirst) {
+    ordering = SparseCholesky::Ordering::Constrained;
+    sets.assign(problem.numVariables(), 1);
+    std::fill(sets.begin(), sets.begin() + 3 * problem.numVertices(), 0);
+  }
+  if (!llt.analyze(ne.H(), ordering, sets)) {
+    s.message = "CHOLMOD analysis failed";
+    return s;
+  }
+  if (std::getenv("HEXWEB_DEBUG_CHOLMOD"))
+    std::fprintf(stderr, "cholmod: n %d nnz(H) %ld lnz %.0f fl %.3g\n", problem.numVariables(),
+                 static_cast<long>(ne.H().nonZeros()), llt.factorNonZeros(), llt.flops());
+  s.factorNonZeros = llt.factorNonZeros();
+  lap(s.timeAnalyze);
+
+  std::vector<double> energies = problem.termEnergies(x);
+  double energy = total(energies);
+  s.initialTermEnergies = energies;
+  s.initialEnergy = energy;
+  lap(s.timeEvaluate);
+  if (!std::isfinite(energy)) {
+    s.message = "initial energy is not finite";
+    return s;
+  }
+
+  Eigen::VectorXd bestX = x;
+  double bestEnergy = energy;
+  std::vector<double> bestEnergies = energies;
+  int stalled = 0;
+  Eigen::VectorXd g, delta, xNew;
+  Eigen::VectorXd hValues;
+  double mu = -1.0, nu = 2.0;
+  int rejected = 0;
+  bool needEvaluate = true;
+  s.termination = Termination::MaxIterations;
+  s.message = "iteration limit reached";
+  for (int it = 0; it < options.maxIterations; ++it) {
+    if (seconds(t0, Clock::now()) > options.timeLimitS) {
+      s.termination = Termination::TimeLimit;
+      s.message = "time limit reached";
+      break;
+    }
+    if (needEvaluate) {
+      if (!ne.evaluate(x)) {
+        s.termination = Termination::Failure;
+        s.message = "non-finite residual or Jacobian at the current iterate";
+        break;
+      }
+      lap(s.timeEvaluate);
+      ne.assemble(g);
+      hValues = Eigen::Map<const Eigen::VectorXd>(ne.H().valuePtr(), ne.H().nonZeros());
+      lap(s.timeAssemble);
+      needEvaluate = false;
+      const double gmax = g.cwiseAbs().maxCoeff();
+      if (gmax <= options.gradientTolerance) {
+        s.termination = Termination::Converged;
+        s.message = "gradient below tolerance";
+        break;
+      }
+    }
+    // H + μ·D with Marquardt's D = diag(H), clamped away from zero.
+    double dmax = 0.0;
+    for (int p : ne.diagPos()) dmax = std::max(dmax, hValues[p]);
+    if (mu < 0.0) mu = options.initialLambda;
+    double* h = ne.H().valuePtr();
+    std::copy(hValues.data(), hValues.data() + hValues.size(), h);
+    const double floor = std::max(1e-12 * dmax, std::numeric_limits<double>::min());
+    for (int p : ne.diagPos()) h[p] += mu * std::max(hValues[p], floor);
+    bool ok = llt.factorize(ne.H());
+    lap(s.timeFactorize);
+    ++s.iterations;
+    if (ok) {
+      delta = llt.solve(-g);
+      ok = delta.allFinite();
+    }
+    lap(s.timeSolve);
+    IterationInfo info;
+    info.iteration = s.iterations;
+    if (!ok) {  // not positive definite at this μ: regularize more
+      mu *= nu;
+      nu *= 2.0;
+      if (++rejected > options.maxRejected) {
+        s.termination = Termination::NoProgress;
+        s.message = "factorization failed repeatedly";
+        break;
+      }
+      continue;
+    }
+    xNew = x + delta;
+    for (const auto& t : problem.terms()) t->project(xNew.data());
+    std::vector<double> eNew = problem.termEnergies(xNew);
+    const double energyNew = total(eNew);
+    lap(s.timeEvaluate);
+    // Predicted decrease of the Gauss-Newton model, -(2gᵀδ + δᵀHδ); with (H + μD)δ = -g this
+    // is -gᵀδ + δᵀμDδ.
+    double predicted = -g.dot(delta);
+    for (size_t c = 0; c < ne.diagPos().size(); ++c)
+      predicted += (h[ne.diagPos()[c]] - hValues[ne.diagPos()[c]]) * delta[c] * delta[c];
+    const double stepNorm = delta.norm();
+    info.stepNorm = stepNorm;
+    info.mu = mu;
+    if (std::isfinite(energyNew) && energyNew < energy) {
+      const double rho = predicted > 0.0 ? (energy - energyNew) / predicted : 0.5;
+      mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+      nu = 2.0;
+      rejected = 0;
+      const double decrease = energy - energyNew;
+      x = xNew;
+      ++s.acceptedSteps;
+      updateTerms(x);
+      lap(s.timeUpdate);
+      energies = problem.termEnergies(x);
+      const double before = energy;
+      energy = total(energies);
+      lap(s.timeEvaluate);
+      // With closest-point terms the energy after update() may rise; keep the best iterate
+      // and stop once it has not improved for a few accepted steps.
+      if (energy < bestEnergy * (1.0 - options.functionTolerance)) {
+        bestEnergy = energy;
+        bestX = x;
+        bestEnergies = energies;
+        stalled = 0;
+      } else if (++stalled >= options.maxStalled) {
+        s.termination = Termination::Converged;
+        s.message = "energy stalled (closest-point updates no longer improve it)";
+        break;
+      }
+      needEvaluate = true;
+      info.accepted = true;
+      info.x = x.data();
+      info.energy = energy;
+      info.termEnergies = energies;
+      info.elapsedS = seconds(t0, Clock::now());
+      if (options.callback && !options.callback(info)) {
+        s.termination = Termination::UserStopped;
+        s.message = "stopped by the caller";
+        break;
+      }
+      if (decrease <= options.functionTolerance * before) {
+        s.termination = Termination::Converged;
+        s.message = "relative energy decrease below tolerance";
+        break;
+      }
+      if (stepNorm <= options.stepTolerance * (x.norm() + options.stepTolerance)) {
+        s.termination = Termination::Converged;
+        s.message = "step below tolerance";
+        break;
+      }
+    } else {
+      mu *= nu;
+      nu *= 2.0;
+      info.x = x.data();
+      info.energy = energy;
+      info.termEnergies = energies;
+      info.elapsedS = seconds(t0, Clock::now());
+      if (options.callback && !options.callback(info)) {
+        s.termination = Termination::UserStopped;
+        s.message = "stopped by the caller";
+        break;
+      }
+      if (++rejected > options.maxRejected) {
+        s.termination = Termination::Converged;
+        s.message = "no further decrease possible (steps rejected)";
+        break;
+      }
+    }
+    for (size_t k = 0; k < problem.terms().size(); ++k)
+      if (problem.terms()[k]->dynamic() && info.accepted) ne.layout(k);
+  }
+  if (bestEnergy < energy) {
+    x = bestX;
+    energy = bestEnergy;
+    energies = bestEnergies;
+  }
+  s.finalTermEnergies = energies;
+  s.finalEnergy = energy;
+  s.timeTotal = seconds(t0, Clock::now());
+  return s;
+}
+
+}  // namespace hexweb::solve

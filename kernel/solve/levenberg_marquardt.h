@@ -1,0 +1,87 @@
+// Gauss-Newton with Levenberg-Marquardt regularization (paper Sec. 3.4, [MNT04]) over a
+// Problem: sparse normal equations JᵀJ + μ·D, factored by CHOLMOD (supernodal), with the
+// sparsity pattern analyzed once and refactored each iteration.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "kernel/solve/problem.h"
+
+namespace hexweb::solve {
+
+struct Options {
+  // Iteration limit (>= 1). Default 200.
+  int maxIterations = 200;
+  // Wall-clock limit in seconds (> 0). Default 120.
+  double timeLimitS = 120.0;
+  // Stop when an accepted step lowers the energy by less than this fraction. Default 1e-9.
+  double functionTolerance = 1e-9;
+  // Stop when max |gradient| <= this (in energy units). Default 1e-14.
+  double gradientTolerance = 1e-14;
+  // Stop when |step| <= this · (|x| + this). Default 1e-10.
+  double stepTolerance = 1e-10;
+  // Initial μ relative to max diag(JᵀJ). Default 1e-4.
+  double initialLambda = 1e-4;
+  // Give up after this many consecutive rejected steps. Default 12.
+  int maxRejected = 12;
+  // Stop when this many accepted steps in a row did not lower the best energy by the
+  // function tolerance (closest-point terms make the energy jitter). Default 3.
+  int maxStalled = 3;
+  // Fill-reducing ordering of the normal equations. Auto: CHOLMOD's choice (AMD or METIS).
+  // VerticesFirst: constrained minimum degree with the vertex coordinates eliminated before
+  // the auxiliary variables (planes couple whole polylines). Default Auto.
+  enum class Ordering { Auto, VerticesFirst };
+  Ordering ordering = Ordering::Auto;
+  // Called after each iteration (progress, cancellation: return false to stop).
+  std::function<bool(const struct IterationInfo&)> callback;
+
+  // True when every field is in range; otherwise false and a message naming the field.
+  bool isValid(std::string* message) const;
+};
+
+enum class Termination { Converged, MaxIterations, TimeLimit, NoProgress, UserStopped, Failure };
+const char* toString(Termination t);
+
+struct IterationInfo {
+  int iteration = 0;
+  double energy = 0.0;
+  std::vector<double> termEnergies;  // in Problem::terms() order
+  double mu = 0.0;
+  double stepNorm = 0.0;
+  bool accepted = false;
+  double elapsedS = 0.0;
+  const double* x = nullptr;  // the current variables (valid during the callback)
+};
+
+struct Summary {
+  Termination termination = Termination::Failure;
+  std::string message;
+  int iterations = 0;           // Gauss-Newton iterations (factorizations)
+  int acceptedSteps = 0;
+  double initialEnergy = 0.0;
+  double finalEnergy = 0.0;
+  std::vector<std::string> termNames;
+  std::vector<double> initialTermEnergies;
+  std::vector<double> finalTermEnergies;
+  // Seconds per phase.
+  double timeUpdate = 0.0;      // closest points (ICP) and other term updates
+  double timeEvaluate = 0.0;    // residuals and Jacobian blocks
+  double timeAssemble = 0.0;    // JᵀJ and Jᵀr
+  double timeAnalyze = 0.0;     // CHOLMOD symbolic analysis
+  double timeFactorize = 0.0;   // CHOLMOD numeric factorization
+  double timeSolve = 0.0;       // triangular solves
+  double timeTotal = 0.0;
+  int numVariables = 0;
+  int numResiduals = 0;
+  long nonZeros = 0;            // in the upper triangle of JᵀJ
+  double factorNonZeros = 0.0;  // in the Cholesky factor L
+  bool usable() const { return termination != Termination::Failure; }
+};
+
+// Minimizes Σ weight·‖r‖² over problem.x() in place. Never leaves NaN in x: a non-finite
+// evaluation is a Failure and x keeps its last finite accepted value.
+Summary solveLevenbergMarquardt(Problem& problem, const Options& options);
+
+}  // namespace hexweb::solve

@@ -1,0 +1,101 @@
+#include "kernel/solve/sparse_cholesky.h"
+
+#include <cholmod.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+namespace hexweb::solve {
+
+struct SparseCholesky::Impl {
+  cholmod_common c;
+  cholmod_factor* L = nullptr;
+  Impl() {
+    cholmod_start(&c);
+    c.supernodal = CHOLMOD_SUPERNODAL;
+    c.final_asis = 1;
+    c.quick_return_if_not_posdef = 1;
+    c.print = 0;
+  }
+  ~Impl() {
+    if (L) cholmod_free_factor(&L, &c);
+    cholmod_finish(&c);
+  }
+  // A view (no copy) of Eigen's compressed upper triangle.
+  cholmod_sparse view(const Eigen::SparseMatrix<double>& A) const {
+    cholmod_sparse s;
+    std::memset(&s, 0, sizeof s);
+    s.nrow = static_cast<size_t>(A.rows());
+    s.ncol = static_cast<size_t>(A.cols());
+    s.nzmax = static_cast<size_t>(A.nonZeros());
+    s.p = const_cast<int*>(A.outerIndexPtr());
+    s.i = const_cast<int*>(A.innerIndexPtr());
+    s.x = const_cast<double*>(A.valuePtr());
+    s.stype = 1;
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    return s;
+  }
+};
+
+SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+SparseCholesky::~SparseCholesky() = default;
+
+bool SparseCholesky::analyze(const Eigen::SparseMatrix<double>& upper, Ordering ordering,
+                             const std::vector<int>& sets) {
+  if (!upper.isCompressed()) throw std::invalid_argument("SparseCholesky: matrix not compressed");
+  if (impl_->L) cholmod_free_factor(&impl_->L, &impl_->c);
+  cholmod_sparse A = impl_->view(upper);
+  if (ordering == Ordering::Constrained) {
+    if (sets.size() != static_cast<size_t>(upper.cols()))
+      throw std::invalid_argument("SparseCholesky: one constraint set per variable expected");
+    std::vector<int> perm(upper.cols());
+    std::vector<int> cmember(sets);
+    if (!cholmod_camd(&A, nullptr, 0, cmember.data(), perm.data(), &impl_->c)) return false;
+    impl_->c.nmethods = 1;
+    impl_->c.method[0].ordering = CHOLMOD_GIVEN;
+    impl_->c.postorder = 1;
+    impl_->L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &impl_->c);
+  } else {
+    if (const char* e = std::getenv("HEXWEB_CHOLMOD_METHOD")) {
+      impl_->c.nmethods = 1;
+      impl_->c.method[0].ordering = std::atoi(e);
+    }
+    impl_->L = cholmod_analyze(&A, &impl_->c);
+  }
+  return impl_->L != nullptr && impl_->c.status >= CHOLMOD_OK;
+}
+
+bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& upper) {
+  if (!impl_->L) return false;
+  cholmod_sparse A = impl_->view(upper);
+  cholmod_factorize(&A, impl_->L, &impl_->c);
+  return impl_->c.status == CHOLMOD_OK && impl_->L->minor == impl_->L->n;
+}
+
+Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
+  cholmod_dense B;
+  std::memset(&B, 0, sizeof B);
+  B.nrow = B.d = static_cast<size_t>(b.size());
+  B.ncol = 1;
+  B.nzmax = B.nrow;
+  B.x = const_cast<double*>(b.data());
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* X = cholmod_solve(CHOLMOD_A, impl_->L, &B, &impl_->c);
+  Eigen::VectorXd x;
+  if (X) {
+    x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), b.size());
+    cholmod_free_dense(&X, &impl_->c);
+  }
+  return x;
+}
+
+double SparseCholesky::factorNonZeros() const { return impl_->c.lnz; }
+double SparseCholesky::flops() const { return impl_->c.fl; }
+
+}  // namespace hexweb::solve

@@ -1,0 +1,3 @@
+hexweb_kernel_area(terms SOURCES fairing.cpp planar.cpp proximity.cpp boundary.cpp geodesic.cpp
+                   circular.cpp
+                   DEPS hexweb_solve hexweb_lattice hexweb_reference PRIVATE_DEPS TBB::tbb)

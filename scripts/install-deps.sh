@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs hexweb's build and test dependencies from Debian 12 packages (OpenBLAS is the
+# BLAS behind CHOLMOD's supernodal factorization: several times faster than the reference BLAS). Idempotent:
+# packages already present are skipped, so a second run costs a few seconds.
+#   scripts/install-deps.sh            everything, FreeCAD included (needed by the FreeCAD tests)
+#   scripts/install-deps.sh --no-freecad   build dependencies only
+set -euo pipefail
+
+pkgs=(build-essential cmake ninja-build pkg-config
+      libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
+      libocct-data-exchange-dev libtbb-dev libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev
+      libopenblas0-pthread
+      nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev)
+[[ "${1:-}" == "--no-freecad" ]] || pkgs+=(freecad)
+
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#pkgs[@]} packages present"
+  exit 0
+fi
+SUDO=""
+[[ $(id -u) -eq 0 ]] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

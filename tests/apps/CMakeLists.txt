@@ -1,0 +1,4 @@
+# End-to-end tests of the `hexweb` command line (label cli).
+hexweb_add_test(test_cli SOURCES cli_test.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen
+                LABELS cli)
+add_dependencies(test_cli hexweb)

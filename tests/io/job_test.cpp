@@ -1,0 +1,484 @@
+#include "io/job.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "tests/io/temp_dir.h"
+
+namespace hexweb::io {
+namespace {
+
+using ::testing::HasSubstr;
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+// The job of ARCHITECTURE.md "File contracts".
+const char* kFullJob = R"({
+  "format": "hexweb-job/1", "name": "fig06-planar", "units": "m",
+  "reference": { "surface": "surfaces/dome.step", "boundary": "surface-boundary" },
+  "lattice":   { "domain": "footprint", "vertices": 5000 },
+  "init":      { "method": "project" },
+  "properties": [ { "family": 1, "property": "planar" },
+                  { "family": 3, "property": "circular", "every": 4, "offset": 0, "weight": 2.3 } ],
+  "fairing":   [ { "family": [1, 2, 3], "order": 3, "weight": 0.01 } ],
+  "proximity": { "mode": "web-to-reference", "weight": 1 },
+  "boundary":  { "mode": "closest", "weight": 1 },
+  "solver":    { "max_iterations": 200, "time_limit_s": 120 },
+  "export":    { "step": true, "iges": true, "profiles": { "depth": 0.05, "thickness": 0.01 } } })";
+
+class JobTest : public ::testing::Test {
+ protected:
+  JobTest() {
+    dir.write("surfaces/dome.step", "ISO-10303-21;\n");
+    dir.write("curves/edge.json", R"({"points": [[0,0,0],[1,0,0],[0,1,0]], "closed": true})");
+    dir.write("webs/start.json", "{}");
+    dir.write("planar/web.json", "{}");
+    fs::create_directories(dir / "surfaces/folder.step");
+  }
+  JobSpec parse(const Json& j) const { return parseJob(j.dump(2), dir / "job.json"); }
+  // The message of the InputError parse(j) throws ("" when it does not throw).
+  std::string errorOf(const std::string& text) const {
+    try {
+      parseJob(text, dir / "job.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  testing::TempDir dir;
+};
+
+TEST_F(JobTest, FullJobOfTheArchitectureParses) {
+  const JobSpec job = parse(Json::parse(kFullJob));
+  EXPECT_EQ(job.name, "fig06-planar");
+  EXPECT_EQ(job.units, "m");
+  EXPECT_TRUE(job.file.is_absolute());
+  EXPECT_EQ(job.reference.surface, (dir / "surfaces/dome.step").lexically_normal());
+  EXPECT_TRUE(job.reference.boundaryIsSurfaceBoundary);
+  EXPECT_EQ(job.reference.boundary, "surface-boundary");
+  EXPECT_TRUE(job.reference.boundaryFile.empty());
+  EXPECT_EQ(job.lattice.domain, "footprint");
+  EXPECT_EQ(job.lattice.vertices, 5000);
+  EXPECT_EQ(job.init.method, "project");
+  ASSERT_EQ(job.properties.size(), 2u);
+  EXPECT_EQ(job.properties[0].family, 1);
+  EXPECT_EQ(job.properties[0].property, "planar");
+  EXPECT_EQ(job.properties[0].every, 1);
+  EXPECT_EQ(job.properties[0].offset, 0);
+  EXPECT_EQ(job.properties[0].weight, 1.0);
+  EXPECT_EQ(job.properties[1].family, 3);
+  EXPECT_EQ(job.properties[1].property, "circular");
+  EXPECT_EQ(job.properties[1].every, 4);
+  EXPECT_EQ(job.properties[1].weight, 2.3);
+  ASSERT_EQ(job.fairing.size(), 1u);
+  EXPECT_EQ(job.fairing[0].families, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(job.fairing[0].order, 3);
+  EXPECT_EQ(job.fairing[0].weight, 0.01);
+  EXPECT_TRUE(job.proximity.enabled);
+  EXPECT_EQ(job.proximity.mode, "web-to-reference");
+  EXPECT_TRUE(job.boundary.enabled);
+  EXPECT_EQ(job.boundary.mode, "closest");
+  EXPECT_EQ(job.solver.maxIterations, 200);
+  EXPECT_EQ(job.solver.timeLimitS, 120.0);
+  EXPECT_TRUE(job.exportSpec.step);
+  EXPECT_TRUE(job.exportSpec.iges);
+  ASSERT_TRUE(job.exportSpec.profiles.has_value());
+  EXPECT_EQ(job.exportSpec.profiles->depth, 0.05);
+  EXPECT_EQ(job.exportSpec.profiles->thickness, 0.01);
+}
+
+TEST_F(JobTest, MinimalJobGetsTheDocumentedDefaults) {
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"}, "lattice": {"edge": 0.25}})"));
+  const SolverSpec solverDefaults;
+  EXPECT_EQ(job.name, "job");  // the file's stem
+  EXPECT_EQ(job.units, "m");
+  EXPECT_TRUE(job.reference.boundary.empty());
+  EXPECT_FALSE(job.reference.boundaryIsSurfaceBoundary);
+  EXPECT_EQ(job.reference.meshTolerance, 0.0);
+  EXPECT_EQ(job.lattice.domain, "footprint");
+  EXPECT_EQ(job.lattice.edge, 0.25);
+  EXPECT_EQ(job.lattice.vertices, 0);
+  EXPECT_EQ(job.init.method, "project");
+  EXPECT_TRUE(job.properties.empty());
+  ASSERT_EQ(job.fairing.size(), 1u);
+  EXPECT_EQ(job.fairing[0].families, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(job.fairing[0].order, 3);
+  EXPECT_EQ(job.fairing[0].weight, 0.01);
+  EXPECT_FALSE(job.proximity.enabled);
+  EXPECT_FALSE(job.boundary.enabled);
+  EXPECT_EQ(job.solver.maxIterations, solverDefaults.maxIterations);
+  EXPECT_EQ(job.solver.timeLimitS, solverDefaults.timeLimitS);
+  EXPECT_EQ(job.solver.functionTolerance, solverDefaults.functionTolerance);
+  EXPECT_FALSE(job.exportSpec.step);
+  EXPECT_FALSE(job.exportSpec.iges);
+  EXPECT_FALSE(job.exportSpec.profiles.has_value());
+}
+
+TEST_F(JobTest, EmptyBlocksEnableTermsWithDefaults) {
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step", "boundary": "curves/edge.json"},
+      "lattice": {"vertices": 100}, "fairing": [], "proximity": {}, "boundary": {},
+      "export": {"profiles": {}}})"));
+  EXPECT_TRUE(job.fairing.empty());
+  EXPECT_TRUE(job.proximity.enabled);
+  EXPECT_EQ(job.proximity.mode, "web-to-reference");
+  EXPECT_EQ(job.proximity.weight, 1.0);
+  EXPECT_TRUE(job.boundary.enabled);
+  EXPECT_EQ(job.boundary.mode, "closest");
+  EXPECT_EQ(job.reference.boundaryFile, (dir / "curves/edge.json").lexically_normal());
+  ASSERT_TRUE(job.exportSpec.profiles.has_value());
+  EXPECT_EQ(job.exportSpec.profiles->depth, 0.05);
+  EXPECT_EQ(job.exportSpec.profiles->thickness, 0.01);
+}
+
+TEST_F(JobTest, BoundaryOnlyJobDefaultsToPcaPlane) {  // paper Example 5
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"boundary": "curves/edge.json"},
+      "lattice": {"domain": "hexagon", "size": [8], "spacing": 0.1},
+      "boundary": {"mode": "tangent", "weight": 3},
+      "properties": [{"family": 1, "property": "horizontal", "every": 2},
+                     {"family": 1, "property": "vertical", "every": 2, "offset": 1}]})"));
+  EXPECT_TRUE(job.reference.surface.empty());
+  EXPECT_EQ(job.init.method, "pca-plane");
+  EXPECT_EQ(job.lattice.domain, "hexagon");
+  EXPECT_EQ(job.lattice.size, (std::vector<int>{8}));
+  EXPECT_EQ(job.lattice.spacing, 0.1);
+  EXPECT_EQ(job.boundary.mode, "tangent");
+  EXPECT_EQ(job.boundary.weight, 3.0);
+  EXPECT_EQ(job.properties.size(), 2u);  // horizontal/vertical on disjoint polylines is fine
+}
+
+TEST_F(JobTest, InitFromFileNeedsNoLattice) {
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"},
+      "init": {"method": "file", "file": "webs/start.json"},
+      "proximity": {"mode": "reference-to-web", "samples": 4000},
+      "fairing": [{"family": 2, "order": 2}, {"family": [1, 2], "order": 3, "weight": 0.5}],
+      "solver": {"max_iterations": 5, "time_limit_s": 0.5, "function_tolerance": 1e-6,
+                 "gradient_tolerance": 1e-8, "step_tolerance": 1e-7, "initial_lambda": 0.1}})"));
+  EXPECT_EQ(job.init.method, "file");
+  EXPECT_EQ(job.init.file, (dir / "webs/start.json").lexically_normal());
+  EXPECT_EQ(job.proximity.samples, 4000);
+  ASSERT_EQ(job.fairing.size(), 2u);
+  EXPECT_EQ(job.fairing[0].families, (std::vector<int>{2}));
+  EXPECT_EQ(job.fairing[0].order, 2);
+  EXPECT_EQ(job.fairing[1].weight, 0.5);
+  EXPECT_EQ(job.solver.maxIterations, 5);
+  EXPECT_EQ(job.solver.initialLambda, 0.1);
+  EXPECT_EQ(job.solver.stepTolerance, 1e-7);
+}
+
+TEST_F(JobTest, CylinderAndParallelogramSizes) {
+  const JobSpec cyl = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"domain": "cylinder", "size": [24, 10]}})"));
+  EXPECT_EQ(cyl.lattice.size, (std::vector<int>{24, 10}));
+  const JobSpec par = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"domain": "parallelogram", "size": [30, 20], "spacing": 0.5}})"));
+  EXPECT_EQ(par.lattice.size, (std::vector<int>{30, 20}));
+  EXPECT_EQ(par.lattice.spacing, 0.5);
+}
+
+TEST_F(JobTest, ReadJobUsesThePathAsGiven) {
+  const fs::path jobFile = dir.write("job.json", R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"vertices": 3},
+      "properties": []})");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
+  std::string message;
+  try {
+    readJob("job.json");
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  fs::current_path(cwd);
+  EXPECT_EQ(message, "job.json: lattice.vertices: expected an integer in [7, 10000000], got 3");
+
+  // Relative paths resolve against the job's folder, not the working directory.
+  dir.write("job2.json", R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"}, "lattice": {"vertices": 30}})");
+  const JobSpec job = readJob(dir / "job2.json");
+  EXPECT_EQ(job.reference.surface, (dir / "surfaces/dome.step").lexically_normal());
+  EXPECT_EQ(job.name, "job2");
+}
+
+TEST_F(JobTest, UnreadableJobFile) {
+  try {
+    readJob(dir / "missing.json");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("missing.json: expected a readable job file, got no such"));
+  }
+  try {
+    readJob(dir / "surfaces");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("surfaces: expected a readable job file, got a directory"));
+  }
+}
+
+TEST_F(JobTest, MalformedJsonNamesLineAndColumn) {
+  const std::string msg = errorOf("{\n  \"format\": \"hexweb-job/1\",\n  \"name\": x\n}");
+  EXPECT_THAT(msg, HasSubstr("job.json: expected valid JSON, got "));
+  EXPECT_THAT(msg, HasSubstr("line 3, column"));
+  EXPECT_THAT(errorOf("{\"format\": \"hexweb-job/1\", "),
+              HasSubstr("job.json: expected valid JSON, got parse error at line 1"));
+  EXPECT_THAT(errorOf("{\"format\": \"hexweb-job/1\"} trailing"),
+              HasSubstr("job.json: expected valid JSON"));
+  EXPECT_THAT(errorOf("[1, 2]"),
+              HasSubstr("job.json: expected a JSON object with \"format\": \"hexweb-job/1\", "
+                        "got [1,2]"));
+}
+
+TEST_F(JobTest, DuplicateKeyIsAnError) {
+  EXPECT_THAT(errorOf(R"({"format": "hexweb-job/1", "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"vertices": 100, "domain": "footprint", "vertices": 200}})"),
+              HasSubstr("job.json: lattice.vertices: expected each key once per object, got "
+                        "\"vertices\" again"));
+  EXPECT_THAT(errorOf(R"({"format": "hexweb-job/1", "properties": [{"family": 1},
+      {"family": 2, "property": "planar", "family": 3}]})"),
+              HasSubstr("job.json: properties[1].family: expected each key once"));
+}
+
+// One bad job: a change to the full job and the message it must give (after "job.json: ").
+struct BadJob {
+  const char* label;
+  std::function<void(Json&)> change;
+  const char* message;
+};
+
+void PrintTo(const BadJob& b, std::ostream* os) { *os << b.label; }
+
+class BadJobTest : public JobTest, public ::testing::WithParamInterface<BadJob> {};
+
+TEST_P(BadJobTest, MessageNamesFilePathAndExpectation) {
+  Json j = Json::parse(kFullJob);
+  GetParam().change(j);
+  const std::string msg = errorOf(j.dump(2));
+  ASSERT_FALSE(msg.empty()) << "accepted: " << j.dump();
+  EXPECT_THAT(msg, HasSubstr(std::string("job.json: ") + GetParam().message));
+}
+
+using J = Json;
+const BadJob kBadJobs[] = {
+    {"wrong_format", [](J& j) { j["format"] = "hexweb-web/1"; },
+     "format: expected \"hexweb-job/1\", got \"hexweb-web/1\""},
+    {"missing_format", [](J& j) { j.erase("format"); },
+     "format: expected \"hexweb-job/1\", got nothing (the key is missing)"},
+    {"unknown_top_key", [](J& j) { j["propertys"] = J::array(); },
+     "propertys: expected one of the keys format, name"},
+    {"unknown_key_suggests", [](J& j) { j["propertys"] = J::array(); },
+     "propertys: expected one of the keys format, name, description, units, reference, lattice, "
+     "init, properties, fairing, proximity, boundary, solver or export, got unknown key "
+     "\"propertys\" (did you mean \"properties\"?)"},
+    {"unknown_lattice_key", [](J& j) { j["lattice"]["vertex"] = 3; },
+     "lattice.vertex: expected one of the keys domain, vertices, edge, size or spacing, got "
+     "unknown "
+     "key \"vertex\""},
+    {"unknown_property_key", [](J& j) { j["properties"][1]["familly"] = 3; },
+     "properties[1].familly: expected one of the keys family, property"},
+    {"unknown_export_key", [](J& j) { j["export"]["layout"] = true; },
+     "export.layout: expected one of the keys step, iges or profiles, got unknown key \"layout\""},
+    {"family_out_of_range", [](J& j) { j["properties"][1]["family"] = 4; },
+     "properties[1].family: expected 1, 2 or 3, got 4"},
+    {"family_string", [](J& j) { j["properties"][0]["family"] = "1"; },
+     "properties[0].family: expected 1, 2 or 3, got \"1\""},
+    {"family_fraction", [](J& j) { j["properties"][0]["family"] = 1.5; },
+     "properties[0].family: expected 1, 2 or 3, got 1.5"},
+    {"family_missing", [](J& j) { j["properties"][0].erase("family"); },
+     "properties[0].family: expected 1, 2 or 3, got nothing (the key is missing)"},
+    {"property_name", [](J& j) { j["properties"][0]["property"] = "plannar"; },
+     "properties[0].property: expected one of \"geodesic\", \"planar\", \"horizontal\", "
+     "\"vertical\" or \"circular\", got \"plannar\" (did you mean \"planar\"?)"},
+    {"every_zero", [](J& j) { j["properties"][1]["every"] = 0; },
+     "properties[1].every: expected an integer >= 1, got 0"},
+    {"offset_too_large", [](J& j) { j["properties"][1]["offset"] = 4; },
+     "properties[1].offset: expected an integer >= 0 and < every (4), got 4"},
+    {"offset_negative", [](J& j) { j["properties"][1]["offset"] = -1; },
+     "properties[1].offset: expected an integer >= 0 and < every (4), got -1"},
+    {"weight_negative", [](J& j) { j["properties"][1]["weight"] = -2; },
+     "properties[1].weight: expected a finite number > 0, got -2"},
+    {"weight_zero", [](J& j) { j["proximity"]["weight"] = 0; },
+     "proximity.weight: expected a finite number > 0, got 0"},
+    {"weight_infinite", [](J& j) { j["boundary"]["weight"] = 1e308 * 10; },
+     "boundary.weight: expected a finite number > 0, got"},
+    {"weight_bool", [](J& j) { j["fairing"][0]["weight"] = true; },
+     "fairing[0].weight: expected a finite number > 0, got true"},
+    {"properties_not_array", [](J& j) { j["properties"] = J::object(); },
+     "properties: expected an array, got an empty object"},
+    {"property_not_object", [](J& j) { j["properties"][1] = 3; },
+     "properties[1]: expected an object, got 3"},
+    {"horizontal_vertical_overlap",
+     [](J& j) {
+       j["properties"] = J::parse(R"([{"family": 2, "property": "vertical", "every": 2},
+                                      {"family": 2, "property": "horizontal", "every": 3,
+                                       "offset": 1}])");
+     },
+     "properties[1].property: expected a property compatible with properties[0] (vertical on "
+     "family 2, every 2, offset 0), got \"horizontal\" on overlapping polylines (every 3, offset "
+     "1)"},
+    {"repeated_property",
+     [](J& j) { j["properties"].push_back(J::parse(R"({"family": 1, "property": "planar"})")); },
+     "properties[2]: expected one entry per family, property and selection, got a repeat of "
+     "properties[0]"},
+    {"fairing_order", [](J& j) { j["fairing"][0]["order"] = 4; },
+     "fairing[0].order: expected 2 or 3, got 4"},
+    {"fairing_family_repeated",
+     [](J& j) {
+       j["fairing"][0]["family"] = {1, 1};
+     },
+     "fairing[0].family[1]: expected each family once, got family 1 again"},
+    {"fairing_family_range",
+     [](J& j) {
+       j["fairing"][0]["family"] = {1, 0};
+     },
+     "fairing[0].family[1]: expected 1, 2 or 3, got 0"},
+    {"fairing_family_empty", [](J& j) { j["fairing"][0]["family"] = J::array(); },
+     "fairing[0].family: expected 1, 2, 3 or a non-empty array of them, got []"},
+    {"fairing_twice",
+     [](J& j) { j["fairing"].push_back(J::parse(R"({"family": 2, "weight": 1})")); },
+     "fairing[1]: expected families not already faired with order 3 by fairing[0], got family 2 "
+     "again"},
+    {"lattice_vertices_small", [](J& j) { j["lattice"]["vertices"] = 6; },
+     "lattice.vertices: expected an integer in [7, 10000000], got 6"},
+    {"lattice_vertices_huge", [](J& j) { j["lattice"]["vertices"] = 1e12; },
+     "lattice.vertices: expected an integer in [7, 10000000], got 1000000000000.0"},
+    {"lattice_domain", [](J& j) { j["lattice"]["domain"] = "square"; },
+     "lattice.domain: expected one of \"footprint\", \"parallelogram\", \"hexagon\", "
+     "\"triangle\" or \"cylinder\", got \"square\""},
+    {"footprint_vertices_and_edge", [](J& j) { j["lattice"]["edge"] = 0.1; },
+     "lattice.edge: expected either lattice.vertices or lattice.edge for domain \"footprint\", "
+     "not both"},
+    {"footprint_no_size", [](J& j) { j["lattice"].erase("vertices"); },
+     "lattice.vertices: expected lattice.vertices or lattice.edge for domain \"footprint\", got "
+     "nothing"},
+    {"footprint_edge_negative",
+     [](J& j) {
+       j["lattice"].erase("vertices");
+       j["lattice"]["edge"] = -1.0;
+     },
+     "lattice.edge: expected a finite number > 0, got -1.0"},
+    {"parallelogram_size_shape",
+     [](J& j) { j["lattice"] = J::parse(R"({"domain": "parallelogram", "size": [10]})"); },
+     "lattice.size: expected [n1, n2] with n1, n2 >= 2 for domain \"parallelogram\", got [10]"},
+    {"hexagon_size_missing", [](J& j) { j["lattice"] = J::parse(R"({"domain": "hexagon"})"); },
+     "lattice.size: expected [side] with side >= 2 for domain \"hexagon\", got nothing"},
+    {"hexagon_size_scalar",
+     [](J& j) { j["lattice"] = J::parse(R"({"domain": "hexagon", "size": 5})"); },
+     "lattice.size: expected [side] with side >= 2 for domain \"hexagon\", got 5"},
+    {"cylinder_around_small",
+     [](J& j) { j["lattice"] = J::parse(R"({"domain": "cylinder", "size": [2, 5]})"); },
+     "lattice.size[0]: expected [around, rows] with around >= 3, rows >= 2 for domain "
+     "\"cylinder\", got 2"},
+    {"triangle_with_vertices",
+     [](J& j) { j["lattice"] = J::parse(R"({"domain": "triangle", "size": [5], "vertices": 9})"); },
+     "lattice.vertices: expected no vertices for domain \"triangle\" (use size)"},
+    {"footprint_with_size",
+     [](J& j) {
+       j["lattice"]["size"] = {3, 4};
+     },
+     "lattice.size: expected no size for domain \"footprint\""},
+    {"too_many_vertices",
+     [](J& j) { j["lattice"] = J::parse(R"({"domain": "parallelogram", "size": [5000, 5000]})"); },
+     "lattice.size: expected at most 10000000 vertices, got [5000,5000] (25000000 vertices)"},
+    {"proximity_mode", [](J& j) { j["proximity"]["mode"] = "both"; },
+     "proximity.mode: expected one of \"web-to-reference\" or \"reference-to-web\", got \"both\""},
+    {"proximity_samples_wrong_mode", [](J& j) { j["proximity"]["samples"] = 100; },
+     "proximity.samples: expected no samples for mode \"web-to-reference\""},
+    {"boundary_mode", [](J& j) { j["boundary"]["mode"] = "nearest"; },
+     "boundary.mode: expected one of \"closest\" or \"tangent\", got \"nearest\""},
+    {"init_method", [](J& j) { j["init"]["method"] = "random"; },
+     "init.method: expected one of \"project\", \"pca-plane\", \"planar-web\" or \"file\", got "
+     "\"random\""},
+    {"init_file_missing", [](J& j) { j["init"]["method"] = "file"; },
+     "init.file: expected a web.json file for init.method \"file\", got nothing"},
+    {"init_file_not_found",
+     [](J& j) {
+       j["init"] = J::parse(R"({"method": "planar-web", "file": "planar/none.json"})");
+       j.erase("lattice");
+     },
+     "init.file: expected an existing file, got \"planar/none.json\""},
+    {"init_file_with_lattice",
+     [](J& j) { j["init"] = J::parse(R"({"method": "file", "file": "webs/start.json"})"); },
+     "lattice: expected no lattice block with init.method \"file\""},
+    {"init_project_file", [](J& j) { j["init"]["file"] = "webs/start.json"; },
+     "init.file: expected no file for init.method \"project\""},
+    {"init_project_without_surface",
+     [](J& j) {
+       j["reference"] = J::parse(R"({"boundary": "curves/edge.json"})");
+       j.erase("proximity");
+     },
+     "init.method: expected a method other than \"project\" (it needs reference.surface), got "
+     "\"project\" and no surface"},
+    {"init_pca_without_boundary",
+     [](J& j) {
+       j["reference"].erase("boundary");
+       j.erase("boundary");
+       j["init"]["method"] = "pca-plane";
+     },
+     "init.method: expected a method other than \"pca-plane\" (it needs reference.boundary)"},
+    {"cylinder_pca_plane",
+     [](J& j) {
+       j["lattice"] = J::parse(R"({"domain": "cylinder", "size": [12, 4]})");
+       j["init"]["method"] = "pca-plane";
+     },
+     "init.method: expected \"project\" for domain \"cylinder\""},
+    {"no_surface_no_boundary", [](J& j) { j["reference"] = J::object(); },
+     "reference: expected a \"surface\" and/or a \"boundary\", got neither"},
+    {"no_reference", [](J& j) { j.erase("reference"); },
+     "reference: expected an object with a \"surface\" and/or a \"boundary\", got nothing"},
+    {"proximity_without_surface",
+     [](J& j) {
+       j["reference"] = J::parse(R"({"boundary": "curves/edge.json"})");
+       j["init"]["method"] = "pca-plane";
+     },
+     "proximity: expected no proximity term without reference.surface, got a proximity block"},
+    {"boundary_without_curve", [](J& j) { j["reference"].erase("boundary"); },
+     "boundary: expected no boundary term without reference.boundary, got a boundary block"},
+    {"surface_boundary_without_surface",
+     [](J& j) {
+       j["reference"].erase("surface");
+       j["init"]["method"] = "pca-plane";
+     },
+     "reference.boundary: expected a curve file (\"surface-boundary\" needs reference.surface)"},
+    {"surface_missing", [](J& j) { j["reference"]["surface"] = "surfaces/none.step"; },
+     "reference.surface: expected an existing file, got \"surfaces/none.step\" ("},
+    {"surface_is_folder", [](J& j) { j["reference"]["surface"] = "surfaces/folder.step"; },
+     "reference.surface: expected a regular file, got \"surfaces/folder.step\""},
+    {"surface_extension", [](J& j) { j["reference"]["surface"] = "surfaces/dome.3dm"; },
+     "reference.surface: expected a surface file (.step, .stp, .iges, .igs, .brep, .obj, .stl or "
+     ".ply), got \"surfaces/dome.3dm\""},
+    {"surface_not_string", [](J& j) { j["reference"]["surface"] = 7; },
+     "reference.surface: expected a string, got 7"},
+    {"boundary_file_missing", [](J& j) { j["reference"]["boundary"] = "curves/none.step"; },
+     "reference.boundary: expected an existing file, got \"curves/none.step\""},
+    {"mesh_tolerance", [](J& j) { j["reference"]["mesh_tolerance"] = 0; },
+     "reference.mesh_tolerance: expected a finite number > 0, got 0"},
+    {"units", [](J& j) { j["units"] = "furlong"; },
+     "units: expected one of \"m\", \"cm\", \"mm\", \"in\" or \"ft\", got \"furlong\""},
+    {"name_empty", [](J& j) { j["name"] = ""; }, "name: expected a non-empty string, got \"\""},
+    {"solver_iterations", [](J& j) { j["solver"]["max_iterations"] = 0; },
+     "solver.max_iterations: expected an integer in [1, 100000000], got 0"},
+    {"solver_time", [](J& j) { j["solver"]["time_limit_s"] = -5; },
+     "solver.time_limit_s: expected a finite number > 0, got -5"},
+    {"solver_tolerance", [](J& j) { j["solver"]["function_tolerance"] = "small"; },
+     "solver.function_tolerance: expected a finite number > 0, got \"small\""},
+    {"export_step_string", [](J& j) { j["export"]["step"] = "yes"; },
+     "export.step: expected true or false, got \"yes\""},
+    {"export_profile_depth", [](J& j) { j["export"]["profiles"]["depth"] = 0; },
+     "export.profiles.depth: expected a finite number > 0, got 0"},
+    {"export_profile_bool", [](J& j) { j["export"]["profiles"] = true; },
+     "export.profiles: expected an object, got true"},
+};
+
+INSTANTIATE_TEST_SUITE_P(All, BadJobTest, ::testing::ValuesIn(kBadJobs),
+                         [](const auto& info) { return std::string(info.param.label); });
+
+}  // namespace
+}  // namespace hexweb::io
