@@ -315,7 +315,8 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   const auto sol = root.find("solver");
   if (!sol) return;
   sol->requireObject({"max_iterations", "time_limit_s", "function_tolerance", "gradient_tolerance",
-                      "step_tolerance", "initial_lambda", "targets"});
+                      "step_tolerance", "initial_lambda", "targets", "linear_solver",
+                      "pcg_tolerance"});
   SolverSpec& s = job.solver;
   if (const auto v = sol->find("max_iterations")) s.maxIterations = v->toInt(1, 100'000'000);
   if (const auto v = sol->find("time_limit_s")) s.timeLimitS = v->toPositive();
@@ -323,6 +324,12 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (const auto v = sol->find("gradient_tolerance")) s.gradientTolerance = v->toPositive();
   if (const auto v = sol->find("step_tolerance")) s.stepTolerance = v->toPositive();
   if (const auto v = sol->find("initial_lambda")) s.initialLambda = v->toPositive();
+  if (const auto v = sol->find("linear_solver"))
+    s.linearSolver = v->toChoice({"auto", "direct", "pcg"});
+  if (const auto v = sol->find("pcg_tolerance")) {
+    s.pcgTolerance = v->toPositive();
+    if (s.pcgTolerance >= 1.0) v->fail("expected a number in (0, 1)", describeJson(v->json()));
+  }
   if (const auto t = sol->find("targets")) {
     t->requireObject({"max_kappa_g", "planarity", "circularity", "fairness_ii", "fairness_iii",
                       "proximity", "boundary"});

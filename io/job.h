@@ -77,6 +77,8 @@ struct SolverSpec {
   double gradientTolerance = 1e-12;
   double stepTolerance = 1e-10;  // relative to the bbox diagonal
   double initialLambda = 1e-4;
+  std::string linearSolver = "auto";  // "auto", "direct" (CHOLMOD) or "pcg" (see solve::Options)
+  double pcgTolerance = 1e-3;         // relative residual of the inexact PCG step
   // Stop as soon as every listed relative quality figure (quality.json names) is at or below
   // its value, e.g. {"planarity": 0.009}. Empty: run to convergence.
   std::vector<std::pair<std::string, double>> targets;

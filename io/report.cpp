@@ -75,6 +75,10 @@ std::string qualityToJson(const analysis::QualityReport& q, const analysis::Qual
     s["variables"] = summary->numVariables;
     s["residuals"] = summary->numResiduals;
     s["nonzeros"] = summary->nonZeros;
+    s["factor_nonzeros"] = summary->factorNonZeros;
+    s["linear_solver"] = summary->linearSolver;
+    s["pcg_iterations"] = summary->pcgIterations;
+    s["pcg_fallbacks"] = summary->pcgFallbacks;
     s["initial_energy"] = summary->initialEnergy;
     s["final_energy"] = summary->finalEnergy;
     json terms = json::array();

@@ -10,7 +10,7 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
       libocct-data-exchange-dev libtbb-dev libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev
       libopenblas0-pthread
-      nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev)
+      nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev chromium chromium-driver)
 [[ "${1:-}" == "--no-freecad" ]] || pkgs+=(freecad)
 
 missing=()
@@ -19,11 +19,18 @@ for p in "${pkgs[@]}"; do
 done
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#pkgs[@]} packages present"
-  exit 0
+else
+  SUDO=""
+  [[ $(id -u) -eq 0 ]] || SUDO="sudo"
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-SUDO=""
-[[ $(id -u) -eq 0 ]] || SUDO="sudo"
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -q
-$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+
+# report.html's three.js and the browser tests' playwright-core, from the npm registry (issue 7).
+if ! command -v npm >/dev/null 2>&1; then
+  echo "install-deps: error: npm is missing (needed for scripts/install-viewer-deps.sh)" >&2
+  exit 1
+fi
+bash "$(dirname "$0")/install-viewer-deps.sh"

@@ -86,8 +86,13 @@ int main(int argc, char** argv) {
     std::printf("  quality (relative): planarity %.4g, fairness III %.4g, proximity %.4g\n",
                 last.planarity, last.fairness, last.proximity);
     if (!scaling.empty()) {
-      std::printf("scaling (median of 3; time per iteration = solve time / iterations):\n");
+      std::printf("scaling (median of 3 runs of 5 iterations, no targets; time per iteration = "
+                  "solve time incl. analysis / iterations):\n");
       std::vector<double> lx, ly;
+      // Fixed work per size: no quality targets, a few iterations.
+      lj.job.solver.targets.clear();
+      lj.job.solver.maxIterations = 5;
+      lj.job.solver.functionTolerance = 1e-12;
       for (int n : scaling) {
         lj.job.lattice.vertices = n;
         lj.job.lattice.edge = 0.0;
@@ -97,8 +102,10 @@ int main(int argc, char** argv) {
         for (const auto& s : rs) per.push_back(s.solve / std::max(1, s.iterations));
         for (const auto& s : rs) wall.push_back(s.wall);
         const double tpi = median(per);
+        std::vector<double> solves;
+        for (const auto& s : rs) solves.push_back(s.solve);
         std::printf("  #V %7d  iterations %3d  solve %.3f s  per iteration %.4f s  wall %.3f s\n",
-                    rs.back().vertices, rs.back().iterations, rs.back().solve, tpi, median(wall));
+                    rs.back().vertices, rs.back().iterations, median(solves), tpi, median(wall));
         lx.push_back(std::log(rs.back().vertices));
         ly.push_back(std::log(tpi));
       }

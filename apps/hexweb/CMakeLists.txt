@@ -1,13 +1,6 @@
 # hexweb_app: the job pipeline shared by the CLI, the benchmarks and the tests.
-set(HEXWEB_APP_SOURCES run_job.cpp commands.cpp)
-option(HEXWEB_WITH_PLANAR "hexweb planar/deform commands (kernel/planar, kernel/deform)" OFF)
-if(HEXWEB_WITH_PLANAR)
-  list(APPEND HEXWEB_APP_SOURCES planar_commands.cpp)
-endif()
+set(HEXWEB_APP_SOURCES run_job.cpp commands.cpp planar_commands.cpp)
 add_library(hexweb_app STATIC ${HEXWEB_APP_SOURCES})
-if(HEXWEB_WITH_PLANAR)
-  target_compile_definitions(hexweb_app PRIVATE HEXWEB_HAVE_PLANAR=1)
-endif()
 target_include_directories(hexweb_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hexweb_app PUBLIC hexweb::io hexweb::kernel PRIVATE hexweb_warnings)
 

@@ -9,9 +9,7 @@
 #include "io/report.h"
 #include "io/web_io.h"
 
-#ifdef HEXWEB_HAVE_PLANAR
 #include "apps/hexweb/planar_commands.h"
-#endif
 
 namespace hexweb::app {
 
@@ -92,21 +90,11 @@ int cmdDof(const std::string& jobFile, const CommonFlags& flags) {
 }
 
 int cmdPlanar(const std::string& file, const std::string& outDir, const CommonFlags& flags) {
-#ifdef HEXWEB_HAVE_PLANAR
   return runPlanarCommand(file, outDir, flags.quiet, flags.json);
-#else
-  std::cerr << "hexweb planar: not part of this build\n";
-  return 1;
-#endif
 }
 
 int cmdDeform(const std::string& file, const std::string& outDir, const CommonFlags& flags) {
-#ifdef HEXWEB_HAVE_PLANAR
   return runDeformCommand(file, outDir, flags.quiet, flags.json);
-#else
-  std::cerr << "hexweb deform: not part of this build\n";
-  return 1;
-#endif
 }
 
 }  // namespace hexweb::app

@@ -202,6 +202,8 @@ int runDeformCommand(const fs::path& file, const fs::path& outDir, bool quiet, b
                     {"final_energy", S.finalEnergy},
                     {"epsilon", S.epsilon},
                     {"constraints", S.numConstraints},
+                    {"active_constraints", S.activeConstraints},
+                    {"rounds", S.rounds},
                     {"constraints_satisfied", S.constraintsSatisfied},
                     {"min_constraint_margin", S.minConstraintMargin},
                     {"weights", deform::toString(F.options.weightMode)},

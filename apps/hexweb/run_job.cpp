@@ -8,12 +8,16 @@
 #include <sstream>
 
 #include "io/output_dir.h"
+#include "io/planar_file.h"
 #include "io/reference_io.h"
 #include "io/report.h"
 #include "io/web_io.h"
 #include "kernel/lattice/footprint.h"
+#include "kernel/planar/plane_web.h"
 #include "kernel/terms/boundary.h"
+#include "kernel/terms/circular.h"
 #include "kernel/terms/fairing.h"
+#include "kernel/terms/geodesic.h"
 #include "kernel/terms/planar.h"
 #include "kernel/terms/proximity.h"
 
@@ -123,11 +127,6 @@ LoadedJob loadJob(const std::filesystem::path& jobFile) {
   LoadedJob lj;
   lj.job = io::readJob(jobFile);
   const io::JobSpec& job = lj.job;
-  for (const auto& p : job.properties)
-    if (p.property == "geodesic" || p.property == "circular")
-      inputError(job, "properties[" + std::to_string(&p - job.properties.data()) + "].property",
-                 "'" + p.property + "' is not supported by this build yet (planar, horizontal "
-                 "and vertical are)");
   if (!job.reference.surface.empty())
     lj.surface = std::make_unique<reference::Surface>(
         io::readSurface(job.reference.surface, job.reference.meshTolerance));
@@ -164,6 +163,11 @@ lattice::Web initialWeb(const LoadedJob& lj) {
   if (job.init.method == "file") {
     web = io::readWeb(job.init.file);
     web.units = job.units;
+  } else if (job.init.method == "planar-web") {
+    // A sampled continuous planar web (hexweb-planar/1): exactly planar polylines to start from.
+    const io::PlanarFile pf = io::readPlanarFile(job.init.file);
+    web = planar::sampleWeb(pf.planes, pf.domain, pf.h);
+    web.units = job.units;
   } else {
     const lattice::PlaneFrame frame = lattice::fitFrame(framePoints(lj));
     if (domain == "footprint") {
@@ -191,8 +195,6 @@ lattice::Web initialWeb(const LoadedJob& lj) {
       if (!lj.surface) inputError(job, "init.method", "'project' needs reference.surface");
       for (int v = 0; v < web.V.rows(); ++v)
         web.V.row(v) = lj.surface->closest(web.V.row(v).transpose()).point.transpose();
-    } else if (job.init.method == "planar-web") {
-      inputError(job, "init.method", "'planar-web' is not supported by this build yet");
     }
     web.units = job.units;
   }
@@ -240,17 +242,54 @@ RunResult runJob(const LoadedJob& lj,
     const terms::PlanarTerm* term;
   };
   std::vector<PlaneOwner> planeOwners;
+  struct CircleOwner {
+    int family;
+    std::vector<const lattice::Polyline*> polylines;
+    const terms::CircularTerm* term;
+  };
+  std::vector<CircleOwner> circleOwners;
+  // All three families geodesic on every polyline: the simplified f_geod^all (Sec. 3.2).
+  std::array<const io::PropertySpec*, 3> geodesicAll = {nullptr, nullptr, nullptr};
+  for (const auto& p : job.properties)
+    if (p.property == "geodesic" && p.every == 1) geodesicAll[p.family - 1] = &p;
+  const bool useGeodesicAll = geodesicAll[0] && geodesicAll[1] && geodesicAll[2];
+  if (useGeodesicAll) {
+    auto term = std::make_unique<terms::GeodesicAllTerm>(L, scale, "geodesic all");
+    term->setNormalizedWeight(
+        (geodesicAll[0]->weight + geodesicAll[1]->weight + geodesicAll[2]->weight) / 3.0);
+    problem.addTerm(std::move(term));
+  }
   for (size_t k = 0; k < job.properties.size(); ++k) {
     const auto& p = job.properties[k];
-    auto pls = selected(L, p.family, p.every, p.offset, p.property == "horizontal" ? 2 : 3);
+    const std::string field = "properties[" + std::to_string(k) + "]";
+    const std::string label = p.property + " L" + std::to_string(p.family) +
+                              (p.every > 1 ? " every " + std::to_string(p.every) : "");
+    const size_t minVertices = p.property == "horizontal" ? 2
+                               : p.property == "circular" || p.property == "planar" ? 4
+                                                                                    : 3;
+    auto pls = selected(L, p.family, p.every, p.offset, minVertices);
     if (pls.empty())
-      inputError(job, "properties[" + std::to_string(k) + "]",
-                 "selects no polyline with enough vertices on this lattice");
-    auto term = std::make_unique<terms::PlanarTerm>(problem, pls, planeKind(p.property), scale,
-                                                    p.property + " L" + std::to_string(p.family));
-    term->setNormalizedWeight(p.weight);
-    planeOwners.push_back({p.family, pls, term.get()});
-    problem.addTerm(std::move(term));
+      inputError(job, field, "selects no polyline with at least " + std::to_string(minVertices) +
+                                 " vertices on this lattice");
+    if (p.property == "geodesic") {
+      if (useGeodesicAll) continue;
+      auto term = std::make_unique<terms::GeodesicTerm>(L, p.family, pls, scale, label);
+      if (term->numBlocks() == 0)
+        inputError(job, field, "the selected polylines have no interior vertex");
+      term->setNormalizedWeight(p.weight);
+      problem.addTerm(std::move(term));
+    } else if (p.property == "circular") {
+      auto term = std::make_unique<terms::CircularTerm>(problem, pls, scale, label);
+      term->setNormalizedWeight(p.weight);
+      circleOwners.push_back({p.family, pls, term.get()});
+      problem.addTerm(std::move(term));
+    } else {
+      auto term = std::make_unique<terms::PlanarTerm>(problem, pls, planeKind(p.property), scale,
+                                                      label);
+      term->setNormalizedWeight(p.weight);
+      planeOwners.push_back({p.family, pls, term.get()});
+      problem.addTerm(std::move(term));
+    }
   }
   for (size_t k = 0; k < job.fairing.size(); ++k) {
     const auto& f = job.fairing[k];
@@ -307,8 +346,10 @@ RunResult runJob(const LoadedJob& lj,
   opt.gradientTolerance = job.solver.gradientTolerance;
   opt.stepTolerance = job.solver.stepTolerance;
   opt.initialLambda = job.solver.initialLambda;
-  if (const char* o = std::getenv("HEXWEB_ORDERING"); o && std::string(o) == "vertices-first")
-    opt.ordering = solve::Options::Ordering::VerticesFirst;
+  opt.pcgTolerance = job.solver.pcgTolerance;
+  opt.linearSolver = job.solver.linearSolver == "direct" ? solve::Options::LinearSolver::Direct
+                     : job.solver.linearSolver == "pcg"  ? solve::Options::LinearSolver::Pcg
+                                                         : solve::Options::LinearSolver::Auto;
   std::vector<std::string> names;
   for (const auto& t : problem.terms()) names.push_back(t->name());
   bool targetsReached = false;
@@ -337,6 +378,14 @@ RunResult runJob(const LoadedJob& lj,
     for (int k = 0; k < o.term->numPlanes(); ++k) {
       const size_t idx = static_cast<size_t>(o.polylines[k] - pls.data());
       info[idx].plane = o.term->plane(k, problem.x().data());
+    }
+  }
+  for (const CircleOwner& o : circleOwners) {
+    auto& info = res.web.info[o.family - 1];
+    const auto& pls = L.polylines(o.family);
+    for (int k = 0; k < o.term->numCircles(); ++k) {
+      const size_t idx = static_cast<size_t>(o.polylines[k] - pls.data());
+      info[idx].circle = o.term->circle(k, problem.x().data());
     }
   }
   res.quality = analysis::measureQuality(res.web, qreq);

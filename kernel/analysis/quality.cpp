@@ -104,14 +104,15 @@ double circularityOf(const std::vector<Eigen::Vector3d>& points) {
   const Eigen::Vector3d e1 = es.eigenvectors().col(2).normalized();
   const Eigen::Vector3d e2 = e3.cross(e1);
   std::vector<Eigen::Vector2d> xi;
-  double rho = 0.0, m = 0.0;
+  double rho = 0.0, m = 0.0, line = 0.0;
   for (const auto& p : points) {
     const Eigen::Vector3d d = p - mean;
     m = std::max(m, std::abs(e3.dot(d)));
+    line = std::max(line, (d - e1.dot(d) * e1).norm());  // to the least-squares line
     xi.emplace_back(e1.dot(d), e2.dot(d));
     rho = std::max(rho, xi.back().norm());
   }
-  if (!(rho > 0.0)) return m;
+  if (!(rho > 0.0)) return 0.0;
   // min bᵀMb s.t. bᵀBb = b1² + b2² − 4b0b3 = 1, coordinates scaled by 1/ρ: M b = η B b.
   Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
   for (const auto& s : xi) {
@@ -144,7 +145,9 @@ double circularityOf(const std::vector<Eigen::Vector3d>& points) {
     const double d = 2.0 * std::abs(f) / (1.0 + std::sqrt(std::max(0.0, 1.0 + 4.0 * b[0] * f)));
     m = std::max(m, rho * d);
   }
-  return m;
+  // A line is a circle too: an algebraic (least-squares) fit can have a larger maximum
+  // deviation than the least-squares line of a nearly straight polyline.
+  return std::min(m, line);
 }
 
 QualityReport measureQuality(const lattice::Web& web, const QualityRequest& request) {

@@ -61,7 +61,8 @@ double horizontalityOf(const std::vector<Eigen::Vector3d>& points);
 // Max xy-distance to the least-squares line of the xy projections.
 double verticalityOf(const std::vector<Eigen::Vector3d>& points);
 // Max over the points of the distance to the least-squares plane and of | |p' − c| − r | of
-// the Pratt circle fitted to the projections p' (a straight line is a circle: its deviation).
+// the Pratt circle fitted to the projections p'; a line is a circle too, so at most the max
+// distance to the least-squares line (0 for straight polylines).
 double circularityOf(const std::vector<Eigen::Vector3d>& points);
 
 }  // namespace hexweb::analysis

@@ -45,6 +45,8 @@ bool Options::isValid(std::string* error) const {
     return bad("fairing samples must be <= 2000 in each direction");
   if (!(epsilon >= 0.0) || !std::isfinite(epsilon)) return bad("epsilon must be finite and >= 0");
   if (maxEvaluations < 1) return bad("maxEvaluations must be >= 1");
+  if (stallEvaluations < 1) return bad("stallEvaluations must be >= 1");
+  if (!(screening == 0.0 || screening >= 1.0)) return bad("screening must be 0 or >= 1");
   if (!(timeLimitS > 0.0)) return bad("timeLimitS must be > 0");
   if (!(relativeTolerance > 0.0 && relativeTolerance < 1.0))
     return bad("relativeTolerance must lie in (0, 1)");
@@ -77,6 +79,17 @@ struct Deformation::Impl {
   // SQP variables y with x = x0 + T y, T = L^{-T} for the Gauss-Newton Hessian H = L Lᵀ of
   // eq. 12 at x0, so that SLSQP's quasi-Newton model starts well conditioned.
   Eigen::MatrixXd T;
+  // Best feasible iterate seen (SLSQP may end on a worse or infeasible trial point) and the
+  // evaluation at which f last dropped by more than the relative tolerance.
+  mutable double bestF = 0.0;
+  mutable Eigen::VectorXd bestX;
+  mutable int lastImprovement = 0;
+  mutable bool stalled = false;
+  // Start of the current SQP round (x = xs + T y) and the Cor. 4 rows passed to SLSQP.
+  mutable Eigen::VectorXd xs;
+  mutable std::vector<int> active;
+  // Records x if it satisfies Cor. 4 and improves on the best; stops SLSQP when stalled.
+  void track(const Eigen::VectorXd& x, double f) const;
 
   Impl(const planar::PlanarWebSurface& web, const planar::ParameterDomain& D)
       : initial(web), domain(D), cor4(web, D) {}
@@ -180,6 +193,23 @@ double Deformation::Impl::evaluate(const double* x, double* grad) const {
       }
     }
   return E;
+}
+
+void Deformation::Impl::track(const Eigen::VectorXd& x, double f) const {
+  if (!(f < bestF)) {
+    if (evaluations - lastImprovement > options.stallEvaluations) {
+      stalled = true;
+      throw nlopt::forced_stop();
+    }
+    return;
+  }
+  std::vector<double> det(cor4.size());
+  cor4.evaluate(x.data(), det.data(), nullptr);
+  for (double d : det)
+    if (cor4.sign() * d < eps * (1 - 1e-6)) return;
+  if (f < bestF * (1 - options.relativeTolerance)) lastImprovement = evaluations;
+  bestF = f;
+  bestX = x;
 }
 
 Eigen::MatrixXd Deformation::Impl::gaussNewtonHessian(const double* x) const {
@@ -419,65 +449,95 @@ planar::PlanarWebSurface Deformation::solve(Summary* summary) const {
   S.numConstraints = m;
   S.initialEnergy = I.evaluate(I.x0.data(), nullptr);
 
-  nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
-  opt.set_min_objective(
-      [](unsigned nn, const double* y, double* g, void* data) {
-        const Impl& D = *static_cast<const Impl*>(data);
-        const Eigen::VectorXd x = D.x0 + D.T * Eigen::Map<const Eigen::VectorXd>(y, nn);
-        if (!g) return D.evaluate(x.data(), nullptr);
-        Eigen::VectorXd gx(nn);
-        const double f = D.evaluate(x.data(), gx.data());
-        Eigen::Map<Eigen::VectorXd>(g, nn) = D.T.transpose() * gx;
-        return f;
-      },
-      const_cast<Impl*>(&I));
-  // Constraint values ε − sign·det <= 0 (Cor. 4) and their gradients (row-major m by n).
-  opt.add_inequality_mconstraint(
-      [](unsigned mm, double* result, unsigned nn, const double* y, double* g, void* data) {
-        const Impl& D = *static_cast<const Impl*>(data);
-        const Eigen::VectorXd x = D.x0 + D.T * Eigen::Map<const Eigen::VectorXd>(y, nn);
-        using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-        RowMajor Jx;
-        if (g) Jx.resize(mm, nn);
-        D.cor4.evaluate(x.data(), result, g ? Jx.data() : nullptr);
-        const double s = D.cor4.sign();
-        for (unsigned k = 0; k < mm; ++k) result[k] = D.eps - s * result[k];
-        if (g) {
-          // Each row of Jx has 18 non-zeros (two poles per difference): multiply sparsely.
-          Eigen::Map<RowMajor> G(g, mm, nn);
-          G.setZero();
-          for (unsigned k = 0; k < mm; ++k)
+  // Screening: SLSQP's QP costs grow with the number of constraints, and most Cor. 4 triples
+  // stay far from active. Start with those whose margin sign·det is within `screening` times
+  // the smallest; if the result violates a left-out one, add all that are violated or close and
+  // solve again from the best fully feasible iterate (track() checks every triple).
+  const Eigen::VectorXd d0 = I.cor4.determinants(I.x0) * static_cast<double>(I.cor4.sign());
+  std::vector<char> isActive(m, 0);
+  for (int k = 0; k < m; ++k)
+    isActive[k] = I.options.screening <= 0.0 || d0[k] <= I.options.screening * d0.minCoeff();
+  I.bestF = S.initialEnergy;
+  I.bestX = I.x0;
+  Eigen::VectorXd X = I.x0;
+  for (int round = 0;; ++round) {
+    I.active.clear();
+    for (int k = 0; k < m; ++k)
+      if (isActive[k]) I.active.push_back(k);
+    I.xs = I.bestX;
+    I.lastImprovement = I.evaluations;
+    I.stalled = false;
+    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
+    opt.set_min_objective(
+        [](unsigned nn, const double* y, double* g, void* data) {
+          const Impl& D = *static_cast<const Impl*>(data);
+          const Eigen::VectorXd x = D.xs + D.T * Eigen::Map<const Eigen::VectorXd>(y, nn);
+          Eigen::VectorXd gx(g ? nn : 0);
+          const double f = D.evaluate(x.data(), g ? gx.data() : nullptr);
+          if (g) Eigen::Map<Eigen::VectorXd>(g, nn) = D.T.transpose() * gx;
+          D.track(x, f);
+          return f;
+        },
+        const_cast<Impl*>(&I));
+    // Constraint values ε − sign·det <= 0 (Cor. 4) of the active triples, gradients row-major.
+    opt.add_inequality_mconstraint(
+        [](unsigned mm, double* result, unsigned nn, const double* y, double* g, void* data) {
+          const Impl& D = *static_cast<const Impl*>(data);
+          const Eigen::VectorXd x = D.xs + D.T * Eigen::Map<const Eigen::VectorXd>(y, nn);
+          using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+          const int all = D.cor4.size();
+          std::vector<double> det(all);
+          RowMajor Jx;
+          if (g) Jx.resize(all, nn);
+          D.cor4.evaluate(x.data(), det.data(), g ? Jx.data() : nullptr);
+          const double s = D.cor4.sign();
+          if (g) Eigen::Map<RowMajor>(g, mm, nn).setZero();
+          for (unsigned k = 0; k < mm; ++k) {
+            const int row = D.active[k];
+            result[k] = D.eps - s * det[row];
+            if (!g) continue;
+            // Each row of Jx has 18 non-zeros (two poles per difference): multiply sparsely.
+            Eigen::Map<RowMajor> G(g, mm, nn);
             for (unsigned c = 0; c < nn; ++c)
-              if (Jx(k, c) != 0.0) G.row(k) -= s * Jx(k, c) * D.T.row(c);
-        }
-      },
-      const_cast<Impl*>(&I), std::vector<double>(m, 1e-9 * I.eps));
-  // With H = I in y, the Gauss-Newton step has |y| ~ sqrt(2 f0); a box a few times larger keeps
-  // SLSQP's first full steps out of the strongly nonlinear region near points at infinity.
-  if (I.options.precondition && I.options.stepBound > 0.0) {
-    const double R = I.options.stepBound * std::sqrt(2.0 * S.initialEnergy);
-    opt.set_lower_bounds(std::vector<double>(n, -R));
-    opt.set_upper_bounds(std::vector<double>(n, R));
-  }
-  opt.set_ftol_rel(I.options.relativeTolerance);
-  opt.set_xtol_rel(1e-12);
-  opt.set_maxeval(I.options.maxEvaluations);
-  opt.set_maxtime(I.options.timeLimitS);
+              if (Jx(row, c) != 0.0) G.row(k) -= s * Jx(row, c) * D.T.row(c);
+          }
+        },
+        const_cast<Impl*>(&I), std::vector<double>(I.active.size(), 1e-9 * I.eps));
+    opt.set_ftol_rel(I.options.relativeTolerance);
+    opt.set_xtol_rel(1e-12);
+    opt.set_maxeval(std::max(1, I.options.maxEvaluations - I.evaluations));
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    opt.set_maxtime(std::max(1e-3, I.options.timeLimitS - elapsed));
 
-  std::vector<double> x(n, 0.0);  // y = 0 is x0
-  double f = S.initialEnergy;
-  try {
-    S.termination = resultName(opt.optimize(x, f));
-  } catch (const nlopt::roundoff_limited&) {
-    S.termination = "roundoff_limited";  // x holds the last iterate
-  } catch (const nlopt::forced_stop&) {
-    S.termination = "forced_stop";
-  } catch (const std::exception& e) {
-    S.termination = "failure";
-    S.message = e.what();
+    std::vector<double> y(n, 0.0);  // y = 0 is the round's start
+    double f = I.bestF;
+    try {
+      S.termination = resultName(opt.optimize(y, f));
+    } catch (const nlopt::roundoff_limited&) {
+      S.termination = "roundoff_limited";  // y holds the last iterate
+    } catch (const nlopt::forced_stop&) {
+      S.termination = I.stalled ? "stalled" : "forced_stop";
+    } catch (const std::exception& e) {
+      S.termination = "failure";
+      S.message = e.what();
+    }
+    X = I.xs + I.T * Eigen::Map<Eigen::VectorXd>(y.data(), n);
+    // Prefer the best feasible iterate over SLSQP's last point when that is worse or infeasible.
+    const bool finite = X.allFinite();
+    const Eigen::VectorXd c = finite ? constraintValues(X, nullptr) : Eigen::VectorXd();
+    const bool feasible = finite && c.maxCoeff() <= 1e-6 * I.eps;
+    if (!feasible || I.evaluate(X.data(), nullptr) > I.bestF) X = I.bestX;
+    ++S.rounds;
+    if (feasible || !finite || !S.message.empty() || I.evaluations >= I.options.maxEvaluations)
+      break;
+    // Add the left-out triples that the last point violated or came close to.
+    bool added = false;
+    for (int k = 0; k < m; ++k)
+      if (!isActive[k] && c[k] > -I.eps) isActive[k] = 1, added = true;
+    if (!added) break;
   }
-  Eigen::VectorXd X = I.x0 + I.T * Eigen::Map<Eigen::VectorXd>(x.data(), n);
-  if (!X.allFinite()) X = I.x0, S.message = "SQP returned non-finite poles; kept the initial web";
+  S.activeConstraints = static_cast<int>(I.active.size());
   S.evaluations = I.evaluations;
   S.finalEnergy = I.evaluate(X.data(), nullptr);
 

@@ -48,29 +48,40 @@ struct Options {
   // Limits of the SQP: objective evaluations, wall time, relative decrease of f.
   int maxEvaluations = 500;
   double timeLimitS = 30.0;
-  double relativeTolerance = 1e-10;
+  double relativeTolerance = 1e-6;
+  // Stop ("stalled") when the best feasible energy has not dropped by relativeTolerance for
+  // this many evaluations; the best feasible iterate is returned in any case.
+  int stallEvaluations = 60;
   // Run SQP in coordinates where the Gauss-Newton Hessian of eq. 12 at the start is the
-  // identity (a linear change of the pole variables; cuts SLSQP iterations several-fold).
+  // identity (a linear change of the pole variables; halves the SLSQP evaluations of the
+  // Fig. 12 row-1 setup).
   bool precondition = true;
-  // With precondition: each preconditioned variable stays within stepBound·sqrt(2 f(x0)) of
-  // the start (the Gauss-Newton step length is about sqrt(2 f(x0))); 0 = unbounded.
-  double stepBound = 2;
+  // Constraint screening: SLSQP starts with the Cor. 4 triples whose initial sign·det is at
+  // most screening × the smallest; triples the result violates are added and the solve is
+  // repeated, so the result satisfies every triple. 0 = pass all triples from the start (the
+  // default: each restart loses SLSQP's quasi-Newton model, which costs more than it saves
+  // unless many triples are far from active).
+  double screening = 0.0;
 
   // False with a reason for out-of-range values.
   bool isValid(std::string* error) const;
 };
 
 struct Summary {
-  std::string termination;  // NLopt result: "ftol_reached", "xtol_reached", "maxeval_reached", ...
-  std::string message;      // one line for humans
-  bool success = false;     // converged or stopped by a limit, result satisfies Cor. 4
-  int evaluations = 0;      // objective evaluations (SLSQP iterations incl. line search)
+  // NLopt result ("ftol_reached", "xtol_reached", "maxeval_reached", "maxtime_reached",
+  // "roundoff_limited", ...) or "stalled" (see Options::stallEvaluations).
+  std::string termination;
+  std::string message;   // one line for humans
+  bool success = false;  // converged or stopped by a limit, result satisfies Cor. 4
+  int evaluations = 0;   // objective evaluations (SLSQP iterations incl. line search)
   double timeS = 0.0;
   double setupTimeS = 0.0;
   double initialEnergy = 0.0;
   double finalEnergy = 0.0;
   double epsilon = 0.0;
-  int numConstraints = 0;
+  int numConstraints = 0;               // Cor. 4 triples
+  int activeConstraints = 0;            // of them passed to SLSQP in the last round (screening)
+  int rounds = 0;                       // SLSQP runs (more than 1 when screening added triples)
   double minConstraintMargin = 0.0;     // min over triples of sign·det − ε at the result
   bool constraintsSatisfied = false;    // sign·det >= ε·(1 − 1e-6) for every triple
   std::vector<double> targetDistances;  // ‖x(u_i,v_i) − t_i‖, dragged targets, at the result

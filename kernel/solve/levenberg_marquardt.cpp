@@ -175,6 +175,110 @@ class NormalEquations {
   std::vector<TermBuffers> buffers_;
 };
 
+// Solves (H + μD)δ = -g. Direct: CHOLMOD on the whole matrix. PCG: conjugate gradients
+// preconditioned by a CHOLMOD factorization of the same matrix without the couplings between
+// different vertices (fairing, geodesic): the auxiliary variables (planes, circles) couple
+// whole polylines and fill a direct factor nearly densely, while the preconditioner, with
+// vertices reduced to 3×3 blocks, factors in a fraction of the time and keeps every
+// vertex-auxiliary coupling exact. If PCG does not converge, the solver switches to Direct.
+class StepSolver {
+ public:
+  StepSolver(const Eigen::SparseMatrix<double>& H, int numVertexVars, bool pcg, double tolerance,
+             int maxIterations)
+      : H_(H), nv_(numVertexVars), pcg_(pcg), tolerance_(tolerance), maxIterations_(maxIterations) {}
+
+  bool analyze() {
+    if (!pcg_) return direct_.analyze(H_);
+    // Pattern of the preconditioner: H without entries between two different vertices.
+    std::vector<Eigen::Triplet<double>> trip;
+    for (int c = 0; c < H_.outerSize(); ++c)
+      for (int k = H_.outerIndexPtr()[c]; k < H_.outerIndexPtr()[c + 1]; ++k) {
+        const int r = H_.innerIndexPtr()[k];
+        if (r < nv_ && c < nv_ && r / 3 != c / 3) continue;
+        keep_.push_back(k);
+        trip.emplace_back(r, c, 0.0);
+      }
+    P_.resize(H_.rows(), H_.cols());
+    P_.setFromTriplets(trip.begin(), trip.end());
+    P_.makeCompressed();
+    return precond_.analyze(P_);
+  }
+
+  // Hmu: H + μD in H's pattern. Returns false when the matrix is not positive definite.
+  bool solve(const Eigen::SparseMatrix<double>& Hmu, const Eigen::VectorXd& b,
+             Eigen::VectorXd& x, Summary& s) {
+    auto t = Clock::now();
+    auto lap = [&](double& bucket) {
+      const auto now = Clock::now();
+      bucket += seconds(t, now);
+      t = now;
+    };
+    if (pcg_) {
+      const double* h = Hmu.valuePtr();
+      double* p = P_.valuePtr();
+      for (size_t k = 0; k < keep_.size(); ++k) p[k] = h[keep_[k]];
+      const bool factored = precond_.factorize(P_);
+      lap(s.timeFactorize);
+      const bool solved = factored && conjugateGradients(Hmu, b, x, s);
+      lap(s.timeSolve);
+      if (solved) return true;
+      // Fall back to the exact factorization for the rest of the solve.
+      pcg_ = false;
+      ++s.pcgFallbacks;
+      const bool analyzed = direct_.analyze(H_);
+      lap(s.timeAnalyze);
+      if (!analyzed) return false;
+    }
+    const bool factored = direct_.factorize(Hmu);
+    lap(s.timeFactorize);
+    if (!factored) return false;
+    x = direct_.solve(b);
+    lap(s.timeSolve);
+    return x.size() == b.size() && x.allFinite();
+  }
+
+  bool usesPcg() const { return pcg_; }
+  double factorNonZeros() const {
+    return pcg_ ? precond_.factorNonZeros() : direct_.factorNonZeros();
+  }
+
+ private:
+  bool conjugateGradients(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
+                          Eigen::VectorXd& x, Summary& s) {
+    const double bnorm = b.norm();
+    x.setZero(b.size());
+    if (bnorm == 0.0) return true;
+    Eigen::VectorXd r = b, z = precond_.solve(r);
+    if (z.size() != b.size()) return false;
+    Eigen::VectorXd p = z, Ap(b.size());
+    double rz = r.dot(z);
+    for (int it = 1; it <= maxIterations_; ++it) {
+      Ap.noalias() = A.selfadjointView<Eigen::Upper>() * p;
+      const double pAp = p.dot(Ap);
+      if (!(pAp > 0.0)) return false;
+      const double alpha = rz / pAp;
+      x += alpha * p;
+      r -= alpha * Ap;
+      ++s.pcgIterations;
+      if (r.norm() <= tolerance_ * bnorm) return x.allFinite();
+      z = precond_.solve(r);
+      const double rzNew = r.dot(z);
+      p = z + (rzNew / rz) * p;
+      rz = rzNew;
+    }
+    return false;
+  }
+
+  const Eigen::SparseMatrix<double>& H_;
+  int nv_;
+  bool pcg_;
+  double tolerance_;
+  int maxIterations_;
+  SparseCholesky direct_, precond_;
+  Eigen::SparseMatrix<double> P_;
+  std::vector<int> keep_;
+};
+
 double total(const std::vector<double>& e) {
   double s = 0.0;
   for (double v : e) s += v;
@@ -209,6 +313,8 @@ bool Options::isValid(std::string* message) const {
     return fail("initial_lambda: expected > 0");
   if (maxRejected < 1) return fail("max_rejected: expected >= 1");
   if (maxStalled < 1) return fail("max_stalled: expected >= 1");
+  if (!(pcgTolerance > 0.0 && pcgTolerance < 1.0)) return fail("pcg_tolerance: expected in (0, 1)");
+  if (pcgMaxIterations < 1) return fail("pcg_max_iterations: expected >= 1");
   return true;
 }
 
@@ -245,22 +351,16 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   lap(s.timeUpdate);
   NormalEquations ne(problem);
   s.nonZeros = ne.H().nonZeros();
-  SparseCholesky llt;
-  std::vector<int> sets;
-  SparseCholesky::Ordering ordering = SparseCholesky::Ordering::Auto;
-  if (options.ordering == Options::Ordering::VerticesFirst) {
-    ordering = SparseCholesky::Ordering::Constrained;
-    sets.assign(problem.numVariables(), 1);
-    std::fill(sets.begin(), sets.begin() + 3 * problem.numVertices(), 0);
-  }
-  if (!llt.analyze(ne.H(), ordering, sets)) {
+  const bool hasAux = problem.numVariables() > 3 * problem.numVertices();
+  const bool pcg = options.linearSolver == Options::LinearSolver::Pcg ||
+                   (options.linearSolver == Options::LinearSolver::Auto && hasAux);
+  StepSolver stepSolver(ne.H(), 3 * problem.numVertices(), pcg, options.pcgTolerance,
+                        options.pcgMaxIterations);
+  if (!stepSolver.analyze()) {
     s.message = "CHOLMOD analysis failed";
     return s;
   }
-  if (std::getenv("HEXWEB_DEBUG_CHOLMOD"))
-    std::fprintf(stderr, "cholmod: n %d nnz(H) %ld lnz %.0f fl %.3g\n", problem.numVariables(),
-                 static_cast<long>(ne.H().nonZeros()), llt.factorNonZeros(), llt.flops());
-  s.factorNonZeros = llt.factorNonZeros();
+  s.factorNonZeros = stepSolver.factorNonZeros();
   lap(s.timeAnalyze);
 
   std::vector<double> energies = problem.termEnergies(x);
@@ -316,14 +416,9 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
     std::copy(hValues.data(), hValues.data() + hValues.size(), h);
     const double floor = std::max(1e-12 * dmax, std::numeric_limits<double>::min());
     for (int p : ne.diagPos()) h[p] += mu * std::max(hValues[p], floor);
-    bool ok = llt.factorize(ne.H());
-    lap(s.timeFactorize);
     ++s.iterations;
-    if (ok) {
-      delta = llt.solve(-g);
-      ok = delta.allFinite();
-    }
-    lap(s.timeSolve);
+    const bool ok = stepSolver.solve(ne.H(), -g, delta, s);
+    tick = Clock::now();  // the step solver timed its own phases
     IterationInfo info;
     info.iteration = s.iterations;
     if (!ok) {  // not positive definite at this μ: regularize more
@@ -341,11 +436,11 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
     std::vector<double> eNew = problem.termEnergies(xNew);
     const double energyNew = total(eNew);
     lap(s.timeEvaluate);
-    // Predicted decrease of the Gauss-Newton model, -(2gᵀδ + δᵀHδ); with (H + μD)δ = -g this
-    // is -gᵀδ + δᵀμDδ.
-    double predicted = -g.dot(delta);
-    for (size_t c = 0; c < ne.diagPos().size(); ++c)
-      predicted += (h[ne.diagPos()[c]] - hValues[ne.diagPos()[c]]) * delta[c] * delta[c];
+    // Predicted decrease of the Gauss-Newton model, -(2gᵀδ + δᵀHδ) with H without μD (the
+    // step may be inexact, so δᵀHδ is computed, not inferred).
+    std::copy(hValues.data(), hValues.data() + hValues.size(), h);
+    const double predicted =
+        -(2.0 * g.dot(delta) + delta.dot(ne.H().selfadjointView<Eigen::Upper>() * delta));
     const double stepNorm = delta.norm();
     info.stepNorm = stepNorm;
     info.mu = mu;
@@ -424,6 +519,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   }
   s.finalTermEnergies = energies;
   s.finalEnergy = energy;
+  s.linearSolver = stepSolver.usesPcg() ? "pcg" : "direct";
   s.timeTotal = seconds(t0, Clock::now());
   return s;
 }

@@ -29,11 +29,17 @@ struct Options {
   // Stop when this many accepted steps in a row did not lower the best energy by the
   // function tolerance (closest-point terms make the energy jitter). Default 3.
   int maxStalled = 3;
-  // Fill-reducing ordering of the normal equations. Auto: CHOLMOD's choice (AMD or METIS).
-  // VerticesFirst: constrained minimum degree with the vertex coordinates eliminated before
-  // the auxiliary variables (planes couple whole polylines). Default Auto.
-  enum class Ordering { Auto, VerticesFirst };
-  Ordering ordering = Ordering::Auto;
+  // Linear solver for the normal equations. Direct: CHOLMOD on JᵀJ + μD. Pcg: conjugate
+  // gradients preconditioned by CHOLMOD on JᵀJ + μD without vertex-vertex couplings
+  // (falls back to Direct when it does not converge). Auto: Pcg when the problem has
+  // auxiliary variables (planes, circles), else Direct. Default Auto.
+  enum class LinearSolver { Auto, Direct, Pcg };
+  LinearSolver linearSolver = LinearSolver::Auto;
+  // PCG stops at |residual| <= pcgTolerance·|rhs| (an inexact Gauss-Newton step; the energy
+  // model's decrease is computed from the step taken). Default 1e-3.
+  double pcgTolerance = 1e-3;
+  // PCG iterations before falling back to Direct. Default 300.
+  int pcgMaxIterations = 300;
   // Called after each iteration (progress, cancellation: return false to stop).
   std::function<bool(const struct IterationInfo&)> callback;
 
@@ -70,13 +76,16 @@ struct Summary {
   double timeEvaluate = 0.0;    // residuals and Jacobian blocks
   double timeAssemble = 0.0;    // JᵀJ and Jᵀr
   double timeAnalyze = 0.0;     // CHOLMOD symbolic analysis
-  double timeFactorize = 0.0;   // CHOLMOD numeric factorization
-  double timeSolve = 0.0;       // triangular solves
+  double timeFactorize = 0.0;   // CHOLMOD numeric factorization (of the preconditioner for pcg)
+  double timeSolve = 0.0;       // triangular solves, conjugate gradients
   double timeTotal = 0.0;
   int numVariables = 0;
   int numResiduals = 0;
   long nonZeros = 0;            // in the upper triangle of JᵀJ
-  double factorNonZeros = 0.0;  // in the Cholesky factor L
+  double factorNonZeros = 0.0;  // in the Cholesky factor L (of the preconditioner for pcg)
+  std::string linearSolver;     // "direct" or "pcg" (at the end)
+  long pcgIterations = 0;       // conjugate-gradient iterations in all
+  int pcgFallbacks = 0;         // times PCG did not converge and Direct took over
   bool usable() const { return termination != Termination::Failure; }
 };
 

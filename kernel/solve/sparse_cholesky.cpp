@@ -2,7 +2,6 @@
 
 #include <cholmod.h>
 
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -45,28 +44,11 @@ struct SparseCholesky::Impl {
 SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
 SparseCholesky::~SparseCholesky() = default;
 
-bool SparseCholesky::analyze(const Eigen::SparseMatrix<double>& upper, Ordering ordering,
-                             const std::vector<int>& sets) {
+bool SparseCholesky::analyze(const Eigen::SparseMatrix<double>& upper) {
   if (!upper.isCompressed()) throw std::invalid_argument("SparseCholesky: matrix not compressed");
   if (impl_->L) cholmod_free_factor(&impl_->L, &impl_->c);
   cholmod_sparse A = impl_->view(upper);
-  if (ordering == Ordering::Constrained) {
-    if (sets.size() != static_cast<size_t>(upper.cols()))
-      throw std::invalid_argument("SparseCholesky: one constraint set per variable expected");
-    std::vector<int> perm(upper.cols());
-    std::vector<int> cmember(sets);
-    if (!cholmod_camd(&A, nullptr, 0, cmember.data(), perm.data(), &impl_->c)) return false;
-    impl_->c.nmethods = 1;
-    impl_->c.method[0].ordering = CHOLMOD_GIVEN;
-    impl_->c.postorder = 1;
-    impl_->L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &impl_->c);
-  } else {
-    if (const char* e = std::getenv("HEXWEB_CHOLMOD_METHOD")) {
-      impl_->c.nmethods = 1;
-      impl_->c.method[0].ordering = std::atoi(e);
-    }
-    impl_->L = cholmod_analyze(&A, &impl_->c);
-  }
+  impl_->L = cholmod_analyze(&A, &impl_->c);
   return impl_->L != nullptr && impl_->c.status >= CHOLMOD_OK;
 }
 

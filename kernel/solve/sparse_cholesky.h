@@ -11,20 +11,14 @@ namespace hexweb::solve {
 
 class SparseCholesky {
  public:
-  // How the fill-reducing ordering is chosen.
-  enum class Ordering {
-    Auto,       // CHOLMOD's default (AMD, METIS if AMD fills much; the best is kept)
-    Constrained // CAMD with constraint sets: variables of set 0 first, then set 1, ...
-  };
   SparseCholesky();
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
-  // upper: n×n, upper triangle stored, compressed. `sets`: per variable its constraint set
-  // (Constrained only). Returns false when CHOLMOD fails.
-  bool analyze(const Eigen::SparseMatrix<double>& upper, Ordering ordering = Ordering::Auto,
-               const std::vector<int>& sets = {});
+  // upper: n×n, upper triangle stored, compressed. The fill-reducing ordering is CHOLMOD's
+  // choice (AMD, or METIS where AMD fills much). Returns false when CHOLMOD fails.
+  bool analyze(const Eigen::SparseMatrix<double>& upper);
   // Numeric factorization with the analyzed pattern. False if not positive definite.
   bool factorize(const Eigen::SparseMatrix<double>& upper);
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;

@@ -18,9 +18,9 @@ double pratt(const Eigen::Vector4d& b) { return b[1] * b[1] + b[2] * b[2] - 4.0 
 // P(q) = |q|² R(q) for q = (w, x, y, z) and its partial derivatives dP/dq_k.
 Eigen::Matrix3d quadraticRotation(double w, double x, double y, double z) {
   Eigen::Matrix3d P;
-  P << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),
-      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),
-      2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z;
+  P << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y), 2 * (x * y + w * z),
+      w * w - x * x + y * y - z * z, 2 * (y * z - w * x), 2 * (x * z - w * y), 2 * (y * z + w * x),
+      w * w - x * x - y * y + z * z;
   return P;
 }
 
@@ -101,8 +101,8 @@ lattice::Circle toCircle(const CircleFit& f) {
   lattice::Circle c;
   const Eigen::Vector4d& b = f.b;
   const double P = std::max(pratt(b), 0.0);
-  const double radius = b[0] != 0.0 ? std::sqrt(P) / (2.0 * std::abs(b[0]))
-                                     : std::numeric_limits<double>::infinity();
+  const double radius =
+      b[0] != 0.0 ? std::sqrt(P) / (2.0 * std::abs(b[0])) : std::numeric_limits<double>::infinity();
   if (radius > 1e6 * std::max(f.extent, std::numeric_limits<double>::min())) {
     // b1ξ1 + b2ξ2 + b3 = 0: nearest point to the frame origin and direction (−b2, b1).
     const double nn = std::max(b[1] * b[1] + b[2] * b[2], 1e-300);

@@ -24,11 +24,11 @@ namespace hexweb::terms {
 // Algebraic circle fit of points in space: PCA plane, projection, Pratt fit in the plane
 // (minimize Σ f_b² subject to b1² + b2² − 4b0b3 = 1, a 4×4 generalized eigenproblem [Che10]).
 struct CircleFit {
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // centroid of the points
-  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();  // columns e1, e2, e3 (e3 = normal)
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();         // centroid of the points
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();      // columns e1, e2, e3 (e3 = normal)
   Eigen::Vector4d b = Eigen::Vector4d(0.0, 1.0, 0.0, 0.0);  // Pratt-normalized
-  double u = 0.0;       // mean e3ᵀ(p − origin)
-  double extent = 0.0;  // max |p − origin|
+  double u = 0.0;                                           // mean e3ᵀ(p − origin)
+  double extent = 0.0;                                      // max |p − origin|
 };
 // Needs at least 3 points; throws std::invalid_argument otherwise.
 CircleFit fitCircle(const std::vector<Eigen::Vector3d>& points);

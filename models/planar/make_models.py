@@ -133,7 +133,7 @@ def deform(name, n, aux, fairing, mode, drag):
         "auxiliary": [aux, aux],
         "fairing": {"samples": [fairing, fairing], "order": 3, "weight": 0.01},
         "epsilon": 0,
-        "solver": {"max_evaluations": 500, "time_limit_s": 30, "relative_tolerance": 1e-9}})
+        "solver": {"max_evaluations": 500, "time_limit_s": 30, "relative_tolerance": 1e-6}})
 
 
 # Fig. 12 row 1: 15 control points (45 variables), 7x7 targets, 49^2 = 2401 fairing samples.

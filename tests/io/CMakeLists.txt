@@ -1,3 +1,4 @@
 hexweb_add_test(test_io_job
   SOURCES job_test.cpp web_io_test.cpp output_dir_test.cpp
   LIBS hexweb::io)
+add_subdirectory(cad)

@@ -171,6 +171,27 @@ TEST(Deformation, ConstraintsBindWhenTheTargetWouldCreatePointsAtInfinity) {
             << " of bbox, min sign*det " << R.minSignedDet << " eps " << def.epsilon() << "\n";
 }
 
+// Screening to the tightest triples only: left-out triples the result violates are added and
+// the solve repeated, so every triple holds at the result.
+TEST(Deformation, ScreenedConstraintsStillHoldEverywhere) {
+  const PlanarWebSurface W = planar::testing::fig5Web();
+  const auto D = W.fullDomain();
+  const double size = webSize(W, D);
+  Options o;
+  o.screening = 1.0;
+  o.fairingSamples = {20, 20};
+  const Deformation def(W, D, {dragNormal(W, 0.5, 0.5, 3.0 * size)}, o);
+  Summary S;
+  const PlanarWebSurface out = def.solve(&S);
+  const planar::Cor4Report R = def.constraints().report(out.poleVector());
+  EXPECT_TRUE(R.satisfied);
+  EXPECT_GE(R.minSignedDet, def.epsilon() * (1 - 1e-6)) << S.message;
+  EXPECT_TRUE(S.constraintsSatisfied);
+  EXPECT_LE(S.activeConstraints, S.numConstraints);
+  std::cout << "screened: " << S.rounds << " rounds, " << S.activeConstraints << " of "
+            << S.numConstraints << " triples passed to SLSQP, " << S.message << "\n";
+}
+
 TEST(Deformation, BadInputIsRejected) {
   const PlanarWebSurface W = planar::testing::fig5Web();
   const auto D = W.fullDomain();

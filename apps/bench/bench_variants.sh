@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Benchmark of `hexweb variants` (issue 6): a 16-variant sweep (4 x 4 grid) of a ~2k-vertex job
+# on the bundled saddle, run with -j 1 and with -j 2 from scratch; prints the wall times and the
+# speed-up (target >= 1.8x on a 2-core machine) and checks that both give the same figures.
+#   bench_variants.sh HEXWEB [VARIANTS_CLI]
+# HEXWEB is the hexweb binary; VARIANTS_CLI, when given, runs the sweep instead of
+# `HEXWEB variants` (the test driver tests/apps/variants/hexweb_variants_cli).
+set -euo pipefail
+hexweb=$(readlink -f "${1:?usage: bench_variants.sh HEXWEB [VARIANTS_CLI]}")
+cli=${2:-}
+src=$(cd "$(dirname "$0")/../.." && pwd)
+if [[ -z "$cli" ]] || [[ ! -x "$cli" ]]; then
+  if ! "$hexweb" --help 2>&1 | grep -q variants; then
+    echo "bench_variants: $hexweb has no variants command; pass the test driver" >&2
+    exit 1
+  fi
+  cli=$hexweb
+fi
+work=$(mktemp -d "${TMPDIR:-/tmp}/hexweb-bench-variants.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cat >"$work/job.json" <<JOB
+{ "format": "hexweb-job/1", "name": "bench-saddle-2k", "units": "m",
+  "reference": { "surface": "$src/models/surfaces/saddle.obj" },
+  "lattice": { "domain": "footprint", "vertices": 2000 },
+  "init": { "method": "project" },
+  "properties": [ { "family": 1, "property": "planar", "weight": 5 },
+                  { "family": 2, "property": "planar", "weight": 5 },
+                  { "family": 3, "property": "planar", "every": 2, "weight": 5 } ],
+  "fairing": [ { "family": [1, 2, 3], "order": 3, "weight": 0.01 } ],
+  "proximity": { "mode": "web-to-reference", "weight": 1 },
+  "solver": { "max_iterations": 40, "time_limit_s": 120 } }
+JOB
+cat >"$work/sweep.json" <<SWEEP
+{ "format": "hexweb-sweep/1", "base": "job.json",
+  "grid": { "properties[2].every": [1, 2, 3, 4], "fairing[0].weight": [0.005, 0.01, 0.02, 0.04] } }
+SWEEP
+vertices=$("$hexweb" dof "$work/job.json" --json | sed -n 's/.*"vertices": \([0-9]*\).*/\1/p' | head -1)
+declare -A wall cpu
+load0=$(cut -d' ' -f1 /proc/loadavg)
+for j in 1 2; do
+  t0=$(date +%s.%N)
+  c0=$(awk '{print $14+$15+$16+$17}' /proc/$$/stat)  # children's CPU ticks so far
+  HEXWEB_BIN=$hexweb "$cli" variants "$work/sweep.json" -o "$work/j$j" -j "$j" --quiet
+  t1=$(date +%s.%N)
+  c1=$(awk '{print $14+$15+$16+$17}' /proc/$$/stat)
+  wall[$j]=$(echo "$t1 - $t0" | bc -l)
+  cpu[$j]=$(echo "($c1 - $c0) / $(getconf CLK_TCK)" | bc -l)
+done
+# Same figures whatever -j (each variant runs single-threaded): compare all but the time columns.
+strip() { awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i=="time_s"||$i=="solver_time_s") d[i]=1}
+                   {s=""; for(i=1;i<=NF;i++) if(!d[i]) s=s $i ","; print s}' "$1"; }
+if diff <(strip "$work/j1/summary.csv") <(strip "$work/j2/summary.csv") >/dev/null; then
+  same=yes
+else
+  same=NO
+fi
+rows=$(($(wc -l <"$work/j2/summary.csv") - 1))
+ok=$(grep -c ',ok,' "$work/j2/summary.csv" || true)
+printf 'bench_variants: %d variants (%d ok) of a %s-vertex job on %d CPUs (load average %s before, %s after)\n' \
+  "$rows" "$ok" "$vertices" "$(nproc)" "$load0" "$(cut -d' ' -f1 /proc/loadavg)"
+printf '  -j 1: %.2f s wall, %.2f s CPU\n  -j 2: %.2f s wall, %.2f s CPU\n' "${wall[1]}" "${cpu[1]}" \
+  "${wall[2]}" "${cpu[2]}"
+printf '  speed-up: %.2fx (target >= 1.8x; meaningful only on an otherwise idle machine)\n' \
+  "$(echo "${wall[1]} / ${wall[2]}" | bc -l)"
+printf '  same figures with -j 1 and -j 2: %s\n' "$same"
+[[ $same == yes ]]

@@ -1,0 +1,295 @@
+"""hexweb inside FreeCAD: the logic of the HexWeb.FCMacro macro, importable so it can be tested.
+
+run_on_document() takes a face or shape of a document (the GUI selection, or a named object),
+writes it to STEP, makes a hexweb job (hexweb-job/1) from a template and the user's choices, runs
+`hexweb run`, streams its progress to the report view and imports the result into a new group:
+one wire per web polyline labelled "L1(12)" and coloured by family, the ribs and nodes of web.step
+when the run wrote one, and the quality table as a spreadsheet.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+
+import FreeCAD
+import Part
+
+PARAM_PATH = "User parameter:BaseApp/Preferences/Macros/HexWeb"
+FAMILY_COLORS = {1: (0.85, 0.15, 0.15), 2: (0.15, 0.55, 0.15), 3: (0.15, 0.30, 0.85)}
+PROPERTIES = ("none", "geodesic", "planar", "horizontal", "vertical", "circular")
+# hexweb reads STEP/IGES in metres (io/reference_io.cpp); FreeCAD works in millimetres.
+MM_PER_UNIT = {"m": 1000.0, "cm": 10.0, "mm": 1.0, "in": 25.4, "ft": 304.8}
+
+
+class HexWebError(Exception):
+    """A problem the user can fix: no binary, a selection without a face, a failed run."""
+
+
+class Options:
+    """The user's choices; every field has a default that runs on any surface."""
+
+    def __init__(self):
+        # Per family 1..3: property (one of PROPERTIES), every k-th polyline, offset, weight.
+        self.families = {
+            1: {"property": "planar", "every": 1, "offset": 0, "weight": 5.0},
+            2: {"property": "planar", "every": 1, "offset": 0, "weight": 5.0},
+            3: {"property": "none", "every": 1, "offset": 0, "weight": 5.0},
+        }
+        self.vertices = 1500          # lattice resolution: target vertex count of the footprint
+        self.fairing_order = 3        # 2 or 3 (paper: fairing II / III)
+        self.fairing_weight = 0.01    # normalized weight w of the fairing of all three families
+        self.proximity_weight = 1.0   # web-to-reference proximity; 0 switches it off
+        self.max_iterations = 100
+        self.time_limit_s = 120.0
+        self.export_step = True       # ask hexweb for web.step (members, ribs, nodes)
+        self.bspline_members = False  # members as interpolating B-splines instead of polylines
+        self.name = None              # job name; default: the object's label
+
+
+def _log(text):
+    FreeCAD.Console.PrintMessage(text if text.endswith("\n") else text + "\n")
+
+
+def find_binary(explicit=None):
+    """The hexweb executable: `explicit`, else $HEXWEB_BIN, else the macro setting, else PATH."""
+    candidates = []
+    if explicit:
+        candidates.append(("the given path", explicit))
+    if os.environ.get("HEXWEB_BIN"):
+        candidates.append(("HEXWEB_BIN", os.environ["HEXWEB_BIN"]))
+    setting = FreeCAD.ParamGet(PARAM_PATH).GetString("Binary", "")
+    if setting:
+        candidates.append(("the HexWeb macro setting " + PARAM_PATH + "/Binary", setting))
+    for source, path in candidates:
+        if os.path.isfile(path) and os.access(path, os.X_OK):
+            return path
+        raise HexWebError("hexweb binary not found: %s names %r, which is not an executable file"
+                          % (source, path))
+    found = shutil.which("hexweb")
+    if not found:
+        raise HexWebError(
+            "hexweb binary not found: it is not on PATH; set HEXWEB_BIN, or the string "
+            "'Binary' in the parameter group " + PARAM_PATH + " (Tools > Edit parameters)")
+    return found
+
+
+def selected_shape(doc, object_name=None):
+    """(label, shape) of the face(s) to put a web on: the named object, else the GUI selection
+    (selected faces, or whole objects), else the document's only shape object."""
+    if doc is None:
+        raise HexWebError("no active document")
+    if object_name:
+        obj = doc.getObject(object_name) or next(iter(doc.getObjectsByLabel(object_name)), None)
+        if obj is None:
+            raise HexWebError("the document %s has no object %r" % (doc.Name, object_name))
+        return _surface_of(obj.Label, getattr(obj, "Shape", None))
+    if FreeCAD.GuiUp:
+        import FreeCADGui
+        sel = FreeCADGui.Selection.getSelectionEx()
+        if sel:
+            faces = [s for item in sel for s in item.SubObjects if s.ShapeType == "Face"]
+            if faces:
+                shape = faces[0] if len(faces) == 1 else Part.makeShell(faces)
+                return _surface_of(sel[0].Object.Label, shape)
+            if any(item.SubObjects for item in sel):
+                raise HexWebError("the selection is not a surface: select a face (or an object "
+                                  "with faces), not edges or vertices")
+            return _surface_of(sel[0].Object.Label, getattr(sel[0].Object, "Shape", None))
+    shapes = [o for o in doc.Objects if hasattr(o, "Shape") and not o.Shape.isNull()
+              and o.Shape.Faces and not o.TypeId.startswith("App::")]
+    if len(shapes) != 1:
+        raise HexWebError("select a face or an object (the document has %d objects with faces)"
+                          % len(shapes))
+    return _surface_of(shapes[0].Label, shapes[0].Shape)
+
+
+def _surface_of(label, shape):
+    if shape is None or shape.isNull():
+        raise HexWebError("%s is not a surface: it has no shape" % label)
+    if not shape.Faces:
+        raise HexWebError("%s is not a surface: its shape (%s) has no face" % (label, shape.ShapeType))
+    return label, shape
+
+
+def make_job(step_file, options):
+    """A hexweb-job/1 dict for the surface in `step_file` (see ARCHITECTURE.md, File contracts)."""
+    props = []
+    for family in (1, 2, 3):
+        f = options.families.get(family, {"property": "none"})
+        if f.get("property", "none") == "none":
+            continue
+        if f["property"] not in PROPERTIES:
+            raise HexWebError("family %d: unknown property %r (expected one of %s)"
+                              % (family, f["property"], ", ".join(PROPERTIES)))
+        props.append({"family": family, "property": f["property"],
+                      "every": int(f.get("every", 1)), "offset": int(f.get("offset", 0)),
+                      "weight": float(f.get("weight", 1.0))})
+    job = {
+        "format": "hexweb-job/1",
+        "name": options.name or "freecad",
+        "description": "written by the HexWeb FreeCAD macro",
+        "units": "m",
+        "reference": {"surface": os.path.abspath(step_file)},
+        "lattice": {"domain": "footprint", "vertices": int(options.vertices)},
+        "init": {"method": "project"},
+        "properties": props,
+        "fairing": [{"family": [1, 2, 3], "order": int(options.fairing_order),
+                     "weight": float(options.fairing_weight)}],
+        "solver": {"max_iterations": int(options.max_iterations),
+                   "time_limit_s": float(options.time_limit_s)},
+    }
+    if options.proximity_weight > 0:
+        job["proximity"] = {"mode": "web-to-reference", "weight": float(options.proximity_weight)}
+    if options.export_step:
+        job["export"] = {"step": True}
+    return job
+
+
+def run_hexweb(binary, job_file, out_dir, progress=_log):
+    """Runs `hexweb run JOB -o DIR`, passing each stderr line to `progress`. Raises HexWebError
+    with hexweb's own message when the run fails."""
+    try:
+        proc = subprocess.Popen([binary, "run", job_file, "-o", out_dir],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                universal_newlines=True, bufsize=1)
+    except OSError as e:
+        raise HexWebError("cannot start %s: %s" % (binary, e))
+    tail = []
+    for line in proc.stderr:
+        progress(line.rstrip("\n"))
+        tail = (tail + [line.rstrip("\n")])[-5:]
+        if FreeCAD.GuiUp:
+            from PySide import QtGui
+            QtGui.QApplication.processEvents()
+    code = proc.wait()
+    if code != 0:
+        why = next((l for l in reversed(tail) if l.startswith("hexweb:")), tail[-1] if tail else "")
+        kind = "bad input" if code == 2 else "internal failure"
+        raise HexWebError("hexweb run failed (%s, exit code %d): %s" % (kind, code, why))
+
+
+def _group(doc, parent, name, label):
+    g = doc.addObject("App::DocumentObjectGroup", name)
+    g.Label = label
+    if parent is not None:
+        parent.addObject(g)
+    return g
+
+
+def _member_name(pl):
+    name = "L%d(%d)" % (pl["family"], pl["index"])
+    if pl.get("part", 0):
+        name += ".%d" % pl["part"]
+    return name
+
+
+def import_result(doc, out_dir, label="HexWeb", bspline=False):
+    """Imports web.json (members), web.step (ribs, nodes) and quality.json of `out_dir` into a
+    new group of `doc`; returns the group."""
+    with open(os.path.join(out_dir, "web.json")) as f:
+        web = json.load(f)
+    scale = MM_PER_UNIT.get(web.get("units", "m"), 1000.0)
+    pts = [FreeCAD.Vector(*(scale * c for c in v)) for v in web["vertices"]]
+    top = _group(doc, None, "HexWeb", label)
+    families = {r: _group(doc, top, "HexWebL%d" % r, "L%d" % r) for r in (1, 2, 3)}
+    for pl in web["polylines"]:
+        ids = list(pl["vertices"])
+        if len(ids) < 2:
+            continue
+        closed = bool(pl.get("closed", False))
+        points = [pts[i] for i in ids]
+        if bspline and len(points) >= 3:
+            curve = Part.BSplineCurve()
+            curve.interpolate(points, PeriodicFlag=closed)
+            shape = Part.Wire([curve.toShape()])
+        else:
+            shape = Part.makePolygon(points + ([points[0]] if closed else []))
+        obj = doc.addObject("Part::Feature", "Member")
+        obj.Shape = shape
+        obj.Label = _member_name(pl)
+        for prop, kind, value in (("Family", "App::PropertyInteger", pl["family"]),
+                                  ("Index", "App::PropertyInteger", pl["index"]),
+                                  ("Properties", "App::PropertyString",
+                                   ", ".join(pl.get("properties", [])))):
+            obj.addProperty(kind, prop, "HexWeb")
+            setattr(obj, prop, value)
+        if FreeCAD.GuiUp and obj.ViewObject:
+            obj.ViewObject.LineColor = FAMILY_COLORS[pl["family"]]
+            obj.ViewObject.LineWidth = 2.0
+        families[pl["family"]].addObject(obj)
+
+    step = os.path.join(out_dir, "web.step")
+    if os.path.isfile(step):
+        shape = Part.read(step)  # FreeCAD reads STEP in millimetres
+        solids = shape.Solids or []
+        parts = _group(doc, top, "HexWebParts", "Ribs and nodes")
+        if solids:
+            for k, s in enumerate(solids):
+                o = doc.addObject("Part::Feature", "Part")
+                o.Shape = s
+                o.Label = "part %d" % (k + 1)
+                parts.addObject(o)
+        else:
+            o = doc.addObject("Part::Feature", "WebStep")
+            o.Shape = shape
+            o.Label = "web.step"
+            parts.addObject(o)
+
+    qfile = os.path.join(out_dir, "quality.json")
+    if os.path.isfile(qfile):
+        with open(qfile) as f:
+            quality = json.load(f)
+        sheet = doc.addObject("Spreadsheet::Sheet", "Quality")
+        sheet.Label = "Quality"
+        rows = [("figure", "relative", "absolute")]
+        for name, fig in sorted(quality.get("figures", {}).items()):
+            if fig is not None:
+                rows.append((name, "%.4g" % fig["relative"], "%.4g" % fig["absolute"]))
+        solver = quality.get("solver", {})
+        rows.append(("iterations", str(solver.get("iterations", "")), ""))
+        rows.append(("termination", str(solver.get("termination", "")), ""))
+        rows.append(("vertices", str(quality.get("vertices", "")), ""))
+        for r, row in enumerate(rows, start=1):
+            for c, text in enumerate(row):
+                sheet.set("%s%d" % ("ABC"[c], r), "'" + text if text else "")
+        top.addObject(sheet)
+    doc.recompute()
+    return top
+
+
+def run_on_document(doc=None, object_name=None, options=None, binary=None, work_dir=None,
+                    progress=_log):
+    """The macro: selection -> STEP -> job -> `hexweb run` -> a new group in `doc`.
+    `work_dir` keeps job.json, the STEP file and hexweb's outputs (default: a new temporary
+    folder). Returns the group; raises HexWebError with a message for the user."""
+    doc = doc or FreeCAD.ActiveDocument
+    options = options or Options()
+    exe = find_binary(binary)
+    label, shape = selected_shape(doc, object_name)
+    work_dir = work_dir or tempfile.mkdtemp(prefix="hexweb-freecad-")
+    os.makedirs(work_dir, exist_ok=True)
+    step = os.path.join(work_dir, "surface.step")
+    shape.exportStep(step)
+    if not options.name:
+        options.name = label
+    job = make_job(step, options)
+    job_file = os.path.join(work_dir, "job.json")
+    with open(job_file, "w") as f:
+        json.dump(job, f, indent=2)
+    out = os.path.join(work_dir, "out")
+    progress("HexWeb: %s, %d vertices, running %s" % (label, options.vertices, exe))
+    run_hexweb(exe, job_file, out, progress)
+    group = import_result(doc, out, "HexWeb " + label, options.bspline_members)
+    progress("HexWeb: imported %s into %s (files in %s)" % (out, group.Label, work_dir))
+    return group
+
+
+def main(doc=None, object_name=None, options=None, binary=None, work_dir=None):
+    """Entry point of the macro: reports errors on the report view instead of raising."""
+    try:
+        return run_on_document(doc, object_name, options, binary, work_dir)
+    except HexWebError as e:
+        FreeCAD.Console.PrintError("HexWeb: %s\n" % e)
+        return None

@@ -1,0 +1,320 @@
+#include "io/cad/export.h"
+
+#include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepBuilderAPI_MakeVertex.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
+#include <BRep_Builder.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <IGESCAFControl_Writer.hxx>
+#include <IGESControl_Controller.hxx>
+#include <Interface_Static.hxx>
+#include <STEPCAFControl_Writer.hxx>
+#include <STEPControl_Controller.hxx>
+#include <TDF_Label.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_ColorTool.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+#include <gp_Pnt.hxx>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstdio>
+#include <mutex>
+#include <sstream>
+
+#include "io/job.h"
+
+namespace hexweb::io::cad {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// OCCT's translators keep their settings in process-wide statics.
+std::mutex& translatorMutex() {
+  static std::mutex m;
+  return m;
+}
+
+double metresPerUnit(const std::string& u) {
+  if (u == "mm") return 1e-3;
+  if (u == "cm") return 1e-2;
+  if (u == "in") return 0.0254;
+  if (u == "ft") return 0.3048;
+  return 1.0;
+}
+
+std::string stepUnit(const std::string& u) {
+  if (u == "mm") return "MM";
+  if (u == "cm") return "CM";
+  if (u == "in") return "INCH";
+  if (u == "ft") return "FT";
+  return "M";
+}
+
+std::string igesUnit(const std::string& u) { return u == "in" ? "IN" : stepUnit(u); }
+
+Quantity_Color familyColor(int family) {
+  switch (family) {
+    case 1: return Quantity_Color(0.85, 0.20, 0.20, Quantity_TOC_RGB);
+    case 2: return Quantity_Color(0.20, 0.65, 0.25, Quantity_TOC_RGB);
+    default: return Quantity_Color(0.20, 0.35, 0.85, Quantity_TOC_RGB);
+  }
+}
+
+// An XCAF document in the web's units, built as nested assemblies of named, coloured parts.
+class Document {
+ public:
+  explicit Document(const std::string& units) {
+    XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc_);
+    shapes_ = XCAFDoc_DocumentTool::ShapeTool(doc_->Main());
+    colors_ = XCAFDoc_DocumentTool::ColorTool(doc_->Main());
+    XCAFDoc_DocumentTool::SetLengthUnit(doc_, metresPerUnit(units));
+  }
+  ~Document() {
+    if (!doc_.IsNull() && doc_->CanClose() == CDM_CCS_OK) doc_->Close();
+  }
+  TDF_Label assembly(const std::string& name, const TDF_Label* parent) {
+    const TDF_Label a = shapes_->NewShape();
+    TDataStd_Name::Set(a, TCollection_ExtendedString(name.c_str()));
+    if (parent) component(*parent, a, name);
+    return a;
+  }
+  void part(const TDF_Label& parent, const TopoDS_Shape& shape, const std::string& name,
+            const Quantity_Color* color) {
+    const TDF_Label p = shapes_->AddShape(shape, false);
+    TDataStd_Name::Set(p, TCollection_ExtendedString(name.c_str()));
+    if (color) colors_->SetColor(p, *color, XCAFDoc_ColorGen);
+    component(parent, p, name);
+  }
+  void finish() { shapes_->UpdateAssemblies(); }
+  const Handle(TDocStd_Document)& doc() const { return doc_; }
+
+ private:
+  void component(const TDF_Label& parent, const TDF_Label& child, const std::string& name) {
+    const TDF_Label c = shapes_->AddComponent(parent, child, TopLoc_Location());
+    TDataStd_Name::Set(c, TCollection_ExtendedString(name.c_str()));
+  }
+  Handle(TDocStd_Document) doc_;
+  Handle(XCAFDoc_ShapeTool) shapes_;
+  Handle(XCAFDoc_ColorTool) colors_;
+};
+
+void writeStep(Document& d, const std::string& units, const fs::path& path) {
+  std::lock_guard<std::mutex> lock(translatorMutex());
+  STEPControl_Controller::Init();
+  // Before the writer exists: it takes the output unit when it makes its model.
+  Interface_Static::SetCVal("write.step.schema", "AP214IS");
+  Interface_Static::SetCVal("write.step.unit", stepUnit(units).c_str());
+  STEPCAFControl_Writer w;
+  w.SetNameMode(true);
+  w.SetColorMode(!getenv("NOCOLOR"));
+  if (!w.Transfer(d.doc(), STEPControl_AsIs))
+    throw std::runtime_error("STEP export: cannot transfer the shapes");
+  if (w.Write(path.c_str()) != IFSelect_RetDone)
+    throw InputError(path.string() + ": cannot write the STEP file");
+}
+
+TopoDS_Edge memberEdge(const Member& m) { return BRepBuilderAPI_MakeEdge(m.curve).Edge(); }
+
+void fillWebDocument(const CadExport& cad, Document& d) {
+  const TDF_Label root = d.assembly("web", nullptr);
+  std::array<TDF_Label, 3> fam;
+  for (int r = 0; r < 3; ++r) fam[r] = d.assembly("L" + std::to_string(r + 1), &root);
+  std::array<bool, 3> used = {false, false, false};
+  for (const Member& m : cad.set.members) {
+    const Quantity_Color c = familyColor(m.family);
+    d.part(fam[m.family - 1], memberEdge(m), m.name, &c);
+    used[m.family - 1] = true;
+  }
+  for (const Rib& r : cad.ribs) {
+    const int f = cad.set.members[r.member].family;
+    const Quantity_Color c = familyColor(f);
+    d.part(fam[f - 1], r.solid, r.name, &c);
+  }
+  for (const Strip& s : cad.strips) {
+    const int f = cad.set.members[s.member].family;
+    const Quantity_Color c = familyColor(f);
+    d.part(fam[f - 1], s.face, s.name, &c);
+  }
+  if (!cad.set.nodes.empty() && !getenv("NONODES")) {
+    TopoDS_Compound nodes;
+    BRep_Builder b;
+    b.MakeCompound(nodes);
+    for (const Node& n : cad.set.nodes)
+      b.Add(nodes, BRepBuilderAPI_MakeVertex(gp_Pnt(n.point.x(), n.point.y(), n.point.z())).Vertex());
+    d.part(root, nodes, "nodes", nullptr);
+  }
+  (void)used;
+  d.finish();
+}
+
+std::string num(double v, int digits = 12) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+CadExport buildExport(const lattice::Web& web, const ExportOptions& options) {
+  CadExport cad;
+  cad.units = web.units;
+  cad.set = buildMembers(web, options);
+  if (options.profiles) {
+    cad.ribs = buildRibs(cad.set, *options.profiles, options.file);
+    cad.thickness = options.profiles->thickness;
+  }
+  if (options.strips) cad.strips = buildStrips(cad.set, *options.strips);
+  if (options.layout) {
+    for (const Rib& r : cad.ribs) cad.layoutItems.push_back({r.name, r.flat, cad.thickness});
+    for (const Strip& s : cad.strips) cad.layoutItems.push_back({s.name, s.developed, 0.0});
+    cad.layout = packLayout(cad.layoutItems, options.sheet, options.file);
+  }
+  return cad;
+}
+
+void writeWebStep(const CadExport& cad, const fs::path& path) {
+  Document d(cad.units);
+  fillWebDocument(cad, d);
+  writeStep(d, cad.units, path);
+}
+
+void writeWebIges(const CadExport& cad, const fs::path& path) {
+  Document d(cad.units);
+  fillWebDocument(cad, d);
+  std::lock_guard<std::mutex> lock(translatorMutex());
+  IGESControl_Controller::Init();
+  Interface_Static::SetCVal("write.iges.unit", igesUnit(cad.units).c_str());
+  Interface_Static::SetIVal("write.iges.brep.mode", 1);  // solids as B-rep (MSBO), not faces
+  IGESCAFControl_Writer w;
+  w.SetNameMode(true);
+  w.SetColorMode(true);
+  if (!w.Transfer(d.doc())) throw std::runtime_error("IGES export: cannot transfer the shapes");
+  if (!w.Write(path.c_str())) throw InputError(path.string() + ": cannot write the IGES file");
+}
+
+void writeLayoutStep(const CadExport& cad, const fs::path& path) {
+  Document d(cad.units);
+  const TDF_Label root = d.assembly("layout", nullptr);
+  std::vector<TDF_Label> sheets;
+  const Layout& L = cad.layout;
+  for (int s = 0; s < L.sheets; ++s) {
+    sheets.push_back(d.assembly("sheet " + std::to_string(s + 1), &root));
+    const double y = s * L.sheetPitch;
+    BRepBuilderAPI_MakePolygon rect(gp_Pnt(0, y, 0), gp_Pnt(L.sheetWidth, y, 0),
+                                    gp_Pnt(L.sheetWidth, y + L.sheetHeight, 0),
+                                    gp_Pnt(0, y + L.sheetHeight, 0), true);
+    d.part(sheets.back(), rect.Wire(), "sheet " + std::to_string(s + 1) + " outline", nullptr);
+  }
+  for (const Placement& p : L.placements) {
+    const LayoutItem& it = cad.layoutItems[p.item];
+    const TopoDS_Shape placed = BRepBuilderAPI_Transform(it.flat, p.trsf, true).Shape();
+    const TopoDS_Shape shape =
+        it.thickness > 0 ? BRepPrimAPI_MakePrism(placed, gp_Vec(0, 0, it.thickness), true).Shape()
+                         : placed;
+    d.part(sheets[p.sheet], shape, it.name, nullptr);
+  }
+  d.finish();
+  writeStep(d, cad.units, path);
+}
+
+std::string cutlistCsv(const CadExport& cad) {
+  std::vector<const Rib*> ribOf(cad.set.members.size(), nullptr);
+  std::vector<const Strip*> stripOf(cad.set.members.size(), nullptr);
+  for (const Rib& r : cad.ribs) ribOf[r.member] = &r;
+  for (const Strip& s : cad.strips) stripOf[s.member] = &s;
+  std::ostringstream o;
+  o << "member,family,index,part,property,kind,closed,length,developed_length,"
+       "plane_nx,plane_ny,plane_nz,plane_d,circle_cx,circle_cy,circle_cz,circle_ax,circle_ay,"
+       "circle_az,circle_r,plane_deviation,max_kappa_g,rib_area,strip_straightness,nodes\n";
+  for (size_t i = 0; i < cad.set.members.size(); ++i) {
+    const Member& m = cad.set.members[i];
+    std::string props;
+    for (const auto& p : m.properties) props += (props.empty() ? "" : "+") + p;
+    const char* kind = m.kind == MemberKind::Arc ? "arc"
+                       : m.kind == MemberKind::PlanarSpline ? "planar-spline"
+                                                            : "spline";
+    double developed = m.length;
+    if (stripOf[i]) developed = stripOf[i]->developedLength;
+    o << csvField(m.name) << "," << m.family << "," << m.index << "," << m.part << ","
+      << csvField(props) << "," << kind << "," << (m.closed ? 1 : 0) << "," << num(m.length, 15)
+      << "," << num(developed, 15) << ",";
+    if (m.plane) {
+      const gp_Dir& n = m.plane->Direction();
+      const double dd = n.XYZ().Dot(m.plane->Location().XYZ());
+      o << num(n.X()) << "," << num(n.Y()) << "," << num(n.Z()) << "," << num(dd) << ",";
+    } else {
+      o << ",,,,";
+    }
+    if (m.circle) {
+      const auto& c = *m.circle;
+      o << num(c.center.x()) << "," << num(c.center.y()) << "," << num(c.center.z()) << ","
+        << num(c.axis.x()) << "," << num(c.axis.y()) << "," << num(c.axis.z()) << ","
+        << num(c.radius) << ",";
+    } else {
+      o << ",,,,,,,";
+    }
+    o << num(m.planeDeviation, 6) << "," << (m.maxKappaG >= 0 ? num(m.maxKappaG, 6) : "") << ","
+      << (ribOf[i] ? num(ribOf[i]->area, 9) : "") << ","
+      << (stripOf[i] ? num(stripOf[i]->straightnessError, 6) : "") << ",";
+    std::string nodes;
+    for (int nd : m.nodes) {
+      double station = 0;
+      for (const auto& [mm, s] : cad.set.nodes[nd].members)
+        if (mm == static_cast<int>(i)) station = s;
+      nodes += (nodes.empty() ? "" : ";") + std::to_string(nd) + "@" + num(station, 10);
+    }
+    o << nodes << "\n";
+  }
+  return o.str();
+}
+
+ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& options,
+                             OutputDir& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const CadExport cad = buildExport(web, options);
+  ExportSummary s;
+  if (options.step) {
+    writeWebStep(cad, out.stagePath("web.step"));
+    s.files.push_back("web.step");
+  }
+  if (options.iges) {
+    writeWebIges(cad, out.stagePath("web.igs"));
+    s.files.push_back("web.igs");
+  }
+  if (options.layout) {
+    writeLayoutStep(cad, out.stagePath("layout.step"));
+    out.add("layout.svg", layoutSvg(cad.layoutItems, cad.layout, cad.units));
+    s.files.push_back("layout.step");
+    s.files.push_back("layout.svg");
+  }
+  if (options.cutlist) {
+    out.add("cutlist.csv", cutlistCsv(cad));
+    s.files.push_back("cutlist.csv");
+  }
+  s.members = static_cast<int>(cad.set.members.size());
+  s.ribs = static_cast<int>(cad.ribs.size());
+  s.strips = static_cast<int>(cad.strips.size());
+  s.nodes = static_cast<int>(cad.set.nodes.size());
+  s.sheets = cad.layout.sheets;
+  for (const Strip& st : cad.strips) s.maxStraightnessError = std::max(s.maxStraightnessError, st.straightnessError);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace hexweb::io::cad

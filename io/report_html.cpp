@@ -1,0 +1,268 @@
+#include "io/report_html.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "io/viewer/viewer_assets.h"
+
+namespace hexweb::io {
+
+namespace {
+
+using nlohmann::json;
+
+bool has(const lattice::PolylineInfo* info, const char* p) {
+  return info &&
+         std::find(info->properties.begin(), info->properties.end(), p) != info->properties.end();
+}
+
+void raise(std::optional<double>& slot, double v) { slot = slot ? std::max(*slot, v) : v; }
+
+json opt(const std::optional<double>& v) {
+  return v ? json(static_cast<float>(*v)) : json(nullptr);
+}
+
+// Coordinates relative to `origin` as float: enough for display, half the size of doubles.
+json pointsJson(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& origin) {
+  json a = json::array();
+  for (const auto& p : pts)
+    for (int c = 0; c < 3; ++c) a.push_back(static_cast<float>(p[c] - origin[c]));
+  return a;
+}
+
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '@': out += "&#64;"; break;  // no placeholder can come in with the title
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+void replaceOnce(std::string& s, const std::string& key, const std::string& value) {
+  const size_t at = s.find(key);
+  if (at == std::string::npos)
+    throw std::logic_error("report.html template: placeholder " + key + " missing");
+  s.replace(at, key.size(), value);
+}
+
+const char* tableLabel(const std::string& name) {
+  if (name == "max_kappa_g") return "max κg";
+  if (name == "planarity") return "m_planar";
+  if (name == "circularity") return "m_circular";
+  if (name == "fairness_ii") return "m_fair,II";
+  if (name == "fairness_iii") return "m_fair,III";
+  if (name == "proximity") return "m_prox";
+  if (name == "boundary") return "m_bdry";
+  return name.c_str();
+}
+
+}  // namespace
+
+const std::vector<std::array<double, 3>>& heatStops() {
+  static const std::vector<std::array<double, 3>> stops = {{0.19, 0.21, 0.58},
+                                                           {0.13, 0.53, 0.84},
+                                                           {0.30, 0.74, 0.45},
+                                                           {0.98, 0.80, 0.18},
+                                                           {0.84, 0.13, 0.11}};
+  return stops;
+}
+
+std::array<std::vector<PolylineFigures>, 3> polylineFigures(
+    const lattice::Web& web, const std::vector<double>* vertexDistance) {
+  const lattice::Lattice& L = web.lattice;
+  const Eigen::MatrixX3d& V = web.V;
+  std::array<std::vector<PolylineFigures>, 3> out;
+  for (int r = 1; r <= 3; ++r) {
+    const auto& pls = L.polylines(r);
+    auto& figs = out[r - 1];
+    figs.resize(pls.size());
+    tbb::parallel_for(size_t{0}, pls.size(), [&](size_t k) {
+      const lattice::Polyline& pl = pls[k];
+      const lattice::PolylineInfo* info =
+          k < web.info[r - 1].size() ? &web.info[r - 1][k] : nullptr;
+      PolylineFigures& f = figs[k];
+      const int n = static_cast<int>(pl.vertices.size());
+      std::vector<Eigen::Vector3d> pts;
+      for (int v : pl.vertices) pts.push_back(V.row(v).transpose());
+      for (int v : pl.vertices)
+        if (L.isInterior(v)) raise(f.kappaG, analysis::geodesicCurvature(L, V, v, r));
+      // As analysis::measureQuality judges it: horizontal/vertical polylines by those figures.
+      const bool hor = has(info, "horizontal"), ver = has(info, "vertical");
+      if (n >= 3) {
+        if (has(info, "planar") || !(hor || ver)) raise(f.planarity, analysis::planarityOf(pts));
+        if (hor) raise(f.planarity, analysis::horizontalityOf(pts));
+        if (ver) raise(f.planarity, analysis::verticalityOf(pts));
+      }
+      if (n >= 4) f.circularity = analysis::circularityOf(pts);
+      const auto at = [&](int s) { return pts[((s % n) + n) % n]; };
+      const int stencils2 = pl.closed ? n : n - 2, stencils3 = pl.closed ? (n >= 4 ? n : 0) : n - 3;
+      for (int s = 0; s < stencils2; ++s)
+        raise(f.fairnessII, (at(s) - 2.0 * at(s + 1) + at(s + 2)).norm());
+      for (int s = 0; s < stencils3; ++s)
+        raise(f.fairnessIII, (at(s) - 3.0 * at(s + 1) + 3.0 * at(s + 2) - at(s + 3)).norm());
+      if (vertexDistance)
+        for (int v : pl.vertices) raise(f.distance, (*vertexDistance)[v]);
+    });
+  }
+  return out;
+}
+
+std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
+                       const reference::Surface* surface,
+                       const reference::BoundaryCurve* boundary, const std::string& title) {
+  const lattice::Lattice& L = web.lattice;
+  const Eigen::MatrixX3d& V = web.V;
+  const int nv = L.numVertices();
+  if (V.rows() != nv) throw std::invalid_argument("reportHtml: web.V has the wrong number of rows");
+  const Eigen::Vector3d origin =
+      nv ? Eigen::Vector3d(0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff()).transpose())
+         : Eigen::Vector3d::Zero();
+  const double diag = q.bboxDiagonal > 0.0 ? q.bboxDiagonal : 1.0;
+
+  std::vector<double> distance;
+  if (surface && nv) {
+    distance.resize(nv);
+    tbb::parallel_for(0, nv, [&](int v) {
+      distance[v] = surface->closest(V.row(v).transpose()).distance;
+    });
+  }
+  const auto figs = polylineFigures(web, surface ? &distance : nullptr);
+
+  json d;
+  d["format"] = "hexweb-report/1";
+  d["title"] = title;
+  d["units"] = web.units;
+  d["origin"] = {origin.x(), origin.y(), origin.z()};
+  std::vector<Eigen::Vector3d> pts(nv);
+  for (int v = 0; v < nv; ++v) pts[v] = V.row(v).transpose();
+  d["vertices"] = pointsJson(pts, origin);
+  if (surface) {
+    json vd = json::array();
+    for (double x : distance) vd.push_back(static_cast<float>(x));
+    d["vertexDistance"] = vd;
+  } else {
+    d["vertexDistance"] = nullptr;
+  }
+
+  json pls = json::array();
+  for (int r = 1; r <= 3; ++r) {
+    const bool fair2 = q.fairnessII.family[r - 1].has_value();
+    const bool fair3 = q.fairnessIII.family[r - 1].has_value();
+    for (size_t k = 0; k < L.polylines(r).size(); ++k) {
+      const lattice::Polyline& pl = L.polylines(r)[k];
+      const lattice::PolylineInfo* info = k < web.info[r - 1].size() ? &web.info[r - 1][k] : nullptr;
+      const PolylineFigures& f = figs[r - 1][k];
+      json p = {{"family", r}, {"index", pl.index}, {"part", pl.part}, {"closed", pl.closed},
+                {"vertices", pl.vertices}};
+      p["properties"] = info ? json(info->properties) : json::array();
+      // Which figures were asked of this polyline (the ones measureQuality reports).
+      json asked = json::array();
+      if (has(info, "geodesic")) asked.push_back("kappa_g");
+      if (has(info, "planar") || has(info, "horizontal") || has(info, "vertical"))
+        asked.push_back("planarity");
+      if (has(info, "circular")) asked.push_back("circularity");
+      if (fair2) asked.push_back("fairness_ii");
+      if (fair3) asked.push_back("fairness_iii");
+      if (surface) asked.push_back("distance");
+      p["asked"] = asked;
+      p["values"] = {{"kappa_g", opt(f.kappaG)},         {"planarity", opt(f.planarity)},
+                     {"circularity", opt(f.circularity)}, {"fairness_ii", opt(f.fairnessII)},
+                     {"fairness_iii", opt(f.fairnessIII)}, {"distance", opt(f.distance)}};
+      if (info && info->plane) {
+        const auto& pn = *info->plane;
+        p["plane"] = {pn.n.x(), pn.n.y(), pn.n.z(), pn.d - pn.n.dot(origin)};
+      }
+      if (info && info->circle) {
+        const auto& c = *info->circle;
+        const Eigen::Vector3d o = c.center - origin;
+        p["circle"] = {o.x(), o.y(), o.z(), c.axis.x(), c.axis.y(), c.axis.z(),
+                       std::isfinite(c.radius) ? c.radius : -1.0};
+      }
+      pls.push_back(std::move(p));
+    }
+  }
+  d["polylines"] = std::move(pls);
+
+  const std::string u = web.units;
+  d["figures"] = json::array({
+      {{"key", "kappa_g"}, {"label", "κg (max per polyline)"}, {"unit", "1/" + u}, {"scale", diag}},
+      {{"key", "planarity"}, {"label", "planarity"}, {"unit", u}, {"scale", 1.0 / diag}},
+      {{"key", "circularity"}, {"label", "circularity"}, {"unit", u}, {"scale", 1.0 / diag}},
+      {{"key", "distance"},
+       {"label", "distance to reference"},
+       {"unit", u},
+       {"scale", 1.0 / diag},
+       {"perVertex", true}},
+      {{"key", "fairness_ii"}, {"label", "fairness II"}, {"unit", u}, {"scale", 1.0 / diag}},
+      {{"key", "fairness_iii"}, {"label", "fairness III"}, {"unit", u}, {"scale", 1.0 / diag}},
+  });
+  json rows = json::array();
+  for (const analysis::Figure* f : q.figures()) {
+    if (!f->applies()) continue;
+    json fam = json::array();
+    for (int r = 0; r < 3; ++r) fam.push_back(f->family[r] ? json(*f->family[r]) : json(nullptr));
+    rows.push_back({{"key", f->name},
+                    {"label", tableLabel(f->name)},
+                    {"absolute", *f->overall},
+                    {"relative", *f->relative()},
+                    {"family", fam}});
+  }
+  d["quality"] = {{"numVertices", q.numVertices}, {"numTriangles", q.numTriangles},
+                  {"bboxDiagonal", q.bboxDiagonal}, {"meanEdge", q.meanEdge}, {"rows", rows}};
+  d["colormap"] = heatStops();
+  d["familyColors"] = json::array({{0.17, 0.42, 0.69}, {0.80, 0.36, 0.13}, {0.18, 0.55, 0.35}});
+
+  if (surface) {
+    const Eigen::MatrixX3d& SV = surface->vertices();
+    const Eigen::MatrixX3i& SF = surface->triangles();
+    std::vector<Eigen::Vector3d> sp(SV.rows());
+    for (Eigen::Index v = 0; v < SV.rows(); ++v) sp[v] = SV.row(v).transpose();
+    json tri = json::array();
+    for (Eigen::Index t = 0; t < SF.rows(); ++t)
+      for (int c = 0; c < 3; ++c) tri.push_back(SF(t, c));
+    d["surface"] = {{"vertices", pointsJson(sp, origin)}, {"triangles", tri}};
+  } else {
+    d["surface"] = nullptr;
+  }
+  if (boundary)
+    d["boundary"] = {{"points", pointsJson(boundary->points(), origin)},
+                     {"closed", boundary->closed()}};
+  else
+    d["boundary"] = nullptr;
+
+  // Inside <script>: '<' only occurs in JSON strings, where \u003c means the same.
+  std::string data;
+  for (char c : d.dump()) data += c == '<' ? std::string("\\u003c") : std::string(1, c);
+
+  std::string modules;
+  for (const viewer::Asset& a : viewer::modules()) {
+    modules += "<script type=\"text/plain\" data-module=\"";
+    modules += a.name;
+    modules += "\">";
+    modules.append(a.text.data(), a.text.size());
+    modules += "</script>\n";
+  }
+  std::string page(viewer::reportTemplate());
+  const std::string t = htmlEscape(title);
+  replaceOnce(page, "@HEXWEB_TITLE@", t);
+  replaceOnce(page, "@HEXWEB_TITLE@", t);
+  replaceOnce(page, "@HEXWEB_STYLE@", std::string(viewer::style()));
+  // Data and modules last: their text is not searched for placeholders.
+  const size_t dataAt = page.find("@HEXWEB_DATA@"), modAt = page.find("@HEXWEB_MODULES@");
+  if (dataAt == std::string::npos || modAt == std::string::npos || modAt < dataAt)
+    throw std::logic_error("report.html template: data/module placeholders missing");
+  return page.substr(0, dataAt) + data +
+         page.substr(dataAt + 13, modAt - dataAt - 13) + modules + page.substr(modAt + 16);
+}
+
+}  // namespace hexweb::io

@@ -1,0 +1,43 @@
+// report.html of a run (issue 7): one self-contained page (three.js and the viewer inlined, no
+// network at view time) showing the web in 3D, colored by family or by the quality figures of
+// the paper's Fig. 11 per polyline, with the reference surface, the boundary curve, the fitted
+// planes and circles, and the quality table. Opened with ?still=top|front|iso[&color=KEY] it
+// shows one fixed view for a PNG (io/viewer/render_still.mjs).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kernel/analysis/quality.h"
+#include "kernel/lattice/web.h"
+#include "kernel/reference/surface.h"
+
+namespace hexweb::io {
+
+// Figures of one polyline, as the page colors it (absent where they do not apply).
+struct PolylineFigures {
+  std::optional<double> kappaG;       // max κg over its interior vertices (for its own family)
+  std::optional<double> planarity;    // planarityOf, or horizontality/verticality when asked
+  std::optional<double> circularity;  // circularityOf (>= 4 vertices)
+  std::optional<double> fairnessII;   // max ‖v0−2v1+v2‖ over its stencils
+  std::optional<double> fairnessIII;  // max ‖v0−3v1+3v2−v3‖
+  std::optional<double> distance;     // max distance of its vertices to the reference
+};
+
+// Per family (0..2), per polyline of web.lattice.polylines(r): the figures. `vertexDistance`
+// (#V, may be null) is the distance of each vertex to the reference surface.
+std::array<std::vector<PolylineFigures>, 3> polylineFigures(
+    const lattice::Web& web, const std::vector<double>* vertexDistance);
+
+// The color code of every hexweb picture (value/max from 0 to 1, blue → red) as RGB in [0, 1] at
+// evenly spaced stops, interpolated linearly by the page.
+const std::vector<std::array<double, 3>>& heatStops();
+
+// The page. `surface` and `boundary` may be null; `q` is the run's quality (measureQuality).
+std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
+                       const reference::Surface* surface,
+                       const reference::BoundaryCurve* boundary, const std::string& title);
+
+}  // namespace hexweb::io

@@ -1,0 +1,409 @@
+// The viewer of report.html (issue 7): the web of a hexweb run in 3D with orbit controls, its
+// members colored by family or by a quality figure (legend with scale), the translucent
+// reference surface, the boundary curve, fitted planes and circles as light curves over the web
+// (paper Fig. 6) and the Fig. 11 table. The data is the JSON that io/report_html.cpp embeds.
+// ?still=top|front|iso[&color=KEY] renders one fixed view for a PNG (see render_still.mjs).
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
+import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
+import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
+
+const tStart = performance.now();
+const D = JSON.parse(document.getElementById('hexweb-data').textContent);
+const tParsed = performance.now();
+const params = new URLSearchParams(location.search);
+const still = params.get('still');
+if (still) document.body.classList.add('still');
+const $ = (id) => document.getElementById(id);
+
+// ---- geometry, centred on the web's bounding box (float32 precision for large coordinates)
+const V = D.vertices;
+const nv = V.length / 3;
+const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+for (let v = 0; v < nv; ++v)
+  for (let c = 0; c < 3; ++c) {
+    lo[c] = Math.min(lo[c], V[3 * v + c]);
+    hi[c] = Math.max(hi[c], V[3 * v + c]);
+  }
+const center = lo.map((l, c) => (l + hi[c]) / 2);
+const diag = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) || 1;
+const pos = (v) => [V[3 * v] - center[0], V[3 * v + 1] - center[1], V[3 * v + 2] - center[2]];
+const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+const add = (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+const mul = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+const unit = (a) => mul(a, 1 / (Math.hypot(a[0], a[1], a[2]) || 1));
+
+// ---- colors: the same color codes as every other picture of hexweb (defined in C++)
+const stops = D.colormap;
+function cmap(t) {
+  t = Math.min(1, Math.max(0, t));
+  const n = stops.length - 1, x = t * n, k = Math.min(Math.floor(x), n - 1), f = x - k;
+  return [0, 1, 2].map((c) => stops[k][c] * (1 - f) + stops[k + 1][c] * f);
+}
+const hex = (c) => '#' + c.map((x) => Math.round(Math.min(1, Math.max(0, x)) * 255)
+  .toString(16).padStart(2, '0')).join('');
+const GRAY = [0.74, 0.74, 0.74];
+
+// ---- renderer, camera, lights
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio || 1);
+renderer.setSize(window.innerWidth, window.innerHeight);
+renderer.setClearColor(0xf4f4f2, 1);
+$('view').appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+const camera = new THREE.PerspectiveCamera(35, window.innerWidth / window.innerHeight,
+  diag * 1e-3, diag * 100);
+scene.add(camera);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x777777, 2.2));
+const sun = new THREE.DirectionalLight(0xffffff, 1.4);
+sun.position.set(0.3, 0.5, 1);
+camera.add(sun);
+const controls = new OrbitControls(camera, renderer.domElement);
+
+function setView(name) {
+  const dirs = { top: [0, 0, 1], front: [0, -1, 0.0001], iso: [1, -1.2, 0.9] };
+  const d = unit(dirs[name] || dirs.iso);
+  const dist = (0.5 * diag) / Math.sin((camera.fov / 2) * Math.PI / 180) * 1.05 /
+    Math.min(1, camera.aspect);
+  camera.up.set(...(name === 'top' ? [0, 1, 0] : [0, 0, 1]));
+  camera.position.set(...mul(d, dist));
+  controls.target.set(0, 0, 0);
+  controls.update();
+}
+
+function lineObject(positions, colors, width, renderOrder) {
+  const g = new LineSegmentsGeometry();
+  g.setPositions(positions);
+  if (colors) g.setColors(colors);
+  const m = new LineMaterial({ vertexColors: !!colors, linewidth: width, worldUnits: false });
+  m.resolution.set(window.innerWidth, window.innerHeight);
+  const o = new LineSegments2(g, m);
+  o.renderOrder = renderOrder || 0;
+  return o;
+}
+
+// ---- the web: one object per family, segment -> polyline kept for colors and picking
+const polylines = D.polylines;
+const families = [1, 2, 3].map((f) => {
+  const ids = [];
+  polylines.forEach((pl, k) => { if (pl.family === f) ids.push(k); });
+  const segs = [];
+  const segPolyline = [];
+  for (const k of ids) {
+    const vs = polylines[k].vertices;
+    const n = polylines[k].closed ? vs.length : vs.length - 1;
+    for (let s = 0; s < n; ++s) {
+      segs.push(vs[s], vs[(s + 1) % vs.length]);
+      segPolyline.push(k);
+    }
+  }
+  const positions = new Float32Array(segs.length * 3);
+  segs.forEach((v, s) => positions.set(pos(v), 3 * s));
+  const colors = new Float32Array(segs.length * 3);
+  const object = segs.length ? lineObject(positions, colors, 2.5, 1) : null;
+  if (object) { object.userData.family = f; scene.add(object); }
+  return { family: f, ids, segs, segPolyline, colors, object, visible: segs.length > 0 };
+});
+
+// ---- reference surface, boundary curve
+let surface = null;
+if (D.surface && D.surface.triangles.length) {
+  const sv = D.surface.vertices, p = new Float32Array(sv.length);
+  for (let k = 0; k < sv.length; ++k) p[k] = sv[k] - center[k % 3];
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(p, 3));
+  g.setIndex(D.surface.triangles);
+  g.computeVertexNormals();
+  surface = new THREE.Mesh(g, new THREE.MeshLambertMaterial({
+    color: 0xaab8c8, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+  surface.renderOrder = 3;
+  scene.add(surface);
+}
+let boundary = null;
+if (D.boundary && D.boundary.points.length > 1) {
+  const b = D.boundary.points, n = b.length / 3, segs = [];
+  const m = D.boundary.closed ? n : n - 1;
+  for (let s = 0; s < m; ++s) {
+    const a = s, c = (s + 1) % n;
+    segs.push(b[3 * a] - center[0], b[3 * a + 1] - center[1], b[3 * a + 2] - center[2],
+      b[3 * c] - center[0], b[3 * c + 1] - center[1], b[3 * c + 2] - center[2]);
+  }
+  boundary = lineObject(segs, null, 3, 2);
+  boundary.material.color.set(0x7b2d8e);
+  scene.add(boundary);
+}
+
+// ---- fitted planes / circles: the polyline projected onto its fit, a light curve
+function fitCurve(pl) {
+  const pts = pl.vertices.map(pos);
+  if (pl.closed) pts.push(pts[0]);
+  const c = mul(center, 1);
+  if (pl.plane) {
+    const n = pl.plane.slice(0, 3), d = pl.plane[3] - dot(n, c);
+    return pts.map((p) => sub(p, mul(n, dot(n, p) - d)));
+  }
+  if (pl.circle && pl.circle[6] > 0 && isFinite(pl.circle[6])) {
+    const o = sub(pl.circle.slice(0, 3), c), a = unit(pl.circle.slice(3, 6)), r = pl.circle[6];
+    const onCircle = (p) => {
+      const q = sub(p, o), w = sub(q, mul(a, dot(q, a)));
+      return add(o, mul(unit(w), r));
+    };
+    const out = [];
+    for (let k = 0; k + 1 < pts.length; ++k)
+      for (let s = 0; s < 4; ++s) out.push(onCircle(add(mul(pts[k], 1 - s / 4), mul(pts[k + 1], s / 4))));
+    out.push(onCircle(pts[pts.length - 1]));
+    return out;
+  }
+  return null;
+}
+function curveSegments(curves) {
+  const segs = [];
+  for (const cv of curves)
+    for (let k = 0; k + 1 < cv.length; ++k) segs.push(...cv[k], ...cv[k + 1]);
+  return segs;
+}
+let fitsObject = null;
+function updateFits() {
+  if (fitsObject) { scene.remove(fitsObject); fitsObject.geometry.dispose(); fitsObject = null; }
+  if (!$('showFits').checked) return;
+  const curves = [];
+  for (const fam of families)
+    if (fam.visible) for (const k of fam.ids) { const c = fitCurve(polylines[k]); if (c) curves.push(c); }
+  if (!curves.length) return;
+  fitsObject = lineObject(curveSegments(curves), null, lineWidth() * 0.5, 4);
+  fitsObject.material.color.set(0xfdfdf5);
+  scene.add(fitsObject);
+}
+
+// ---- color modes
+const figures = D.figures.filter((f) => polylines.some((pl) => pl.values[f.key] != null));
+const select = $('colorBy');
+select.add(new Option('family', 'family'));
+for (const f of figures) select.add(new Option(f.label, f.key));
+const wanted = params.get('color');
+if (wanted && [...select.options].some((o) => o.value === wanted)) select.value = wanted;
+else if (still && figures.length) select.value = figures[0].key;
+const askedOnly = $('askedOnly');
+
+function lineWidth() { return parseFloat($('lineWidth').value); }
+
+const sceneState = {
+  ready: false, loadMs: 0, frames: 0, mode: 'family', still, legend: null, polylines: [],
+  vertices: nv, colormap: stops.map(hex),
+};
+window.hexwebScene = sceneState;
+
+function recolor() {
+  const mode = select.value;
+  const fig = figures.find((f) => f.key === mode);
+  const anyAsked = fig && polylines.some((pl) => pl.asked.includes(mode));
+  askedOnly.disabled = !anyAsked;
+  const counts = (pl) => !fig || !anyAsked || !askedOnly.checked || pl.asked.includes(mode);
+  let max = 0;
+  if (fig)
+    for (const fam of families)
+      if (fam.visible)
+        for (const k of fam.ids) {
+          const v = polylines[k].values[mode];
+          if (v != null && counts(polylines[k])) max = Math.max(max, v);
+        }
+  const colorOf = (k) => {
+    const pl = polylines[k];
+    if (!fig) return D.familyColors[pl.family - 1];
+    const v = pl.values[mode];
+    if (v == null || !counts(pl)) return GRAY;
+    return cmap(max > 0 ? v / max : 0);
+  };
+  const perVertex = mode === 'distance' && D.vertexDistance;
+  sceneState.polylines = [];
+  for (const fam of families) {
+    if (!fam.object) continue;
+    fam.segPolyline.forEach((k, s) => {
+      let a = colorOf(k), b = a;
+      if (perVertex && a !== GRAY && max > 0) {
+        a = cmap(D.vertexDistance[fam.segs[2 * s]] / max);
+        b = cmap(D.vertexDistance[fam.segs[2 * s + 1]] / max);
+      }
+      fam.colors.set(a, 6 * s);
+      fam.colors.set(b, 6 * s + 3);
+    });
+    fam.object.geometry.setColors(fam.colors);
+    for (const k of fam.ids) {
+      const pl = polylines[k];
+      sceneState.polylines.push({ family: pl.family, index: pl.index, part: pl.part,
+        value: fig ? pl.values[mode] : null, counted: counts(pl), visible: fam.visible,
+        color: hex(colorOf(k)) });
+    }
+  }
+  sceneState.mode = mode;
+  sceneState.legend = fig ? { key: mode, label: fig.label, min: 0, max, top: hex(cmap(1)),
+    bottom: hex(cmap(0)) } : { key: 'family', colors: D.familyColors.map(hex) };
+  drawLegend(fig, max);
+  render();
+}
+
+function fmt(v) {
+  if (v == null || !isFinite(v)) return '–';
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  return a < 1e-3 || a >= 1e5 ? v.toExponential(2) : v.toPrecision(3);
+}
+
+function drawLegend(fig, max) {
+  const el = $('legend');
+  if (!fig) {
+    el.innerHTML = '<b>Families</b>' + D.familyColors.map((c, r) =>
+      `<div><span class="swatch" style="background:${hex(c)}"></span> L${r + 1}</div>`).join('');
+    return;
+  }
+  const grad = stops.map((c, k) => `${hex(c)} ${(100 * k) / (stops.length - 1)}%`).join(',');
+  const unitText = fig.unit ? ` ${fig.unit}` : '';
+  el.innerHTML = `<b>${fig.label}</b>${fig.perVertex && D.vertexDistance ? ' (per vertex)' : ''}
+    <div class="bar" style="background:linear-gradient(to right,${grad})"></div>
+    <div class="ticks"><span>0</span><span>${fmt(max / 2)}</span><span>${fmt(max)}${unitText}</span></div>
+    <div class="rel">relative (bbox diagonal 1): 0 … ${fmt(max * fig.scale)}</div>`;
+}
+
+// ---- selection: highlight, values, fitted plane patch or circle
+let selectionObjects = [];
+function clearSelection() {
+  for (const o of selectionObjects) { scene.remove(o); o.geometry.dispose(); }
+  selectionObjects = [];
+}
+function selectPolyline(k) {
+  clearSelection();
+  const pl = polylines[k];
+  const pts = pl.vertices.map(pos);
+  if (pl.closed) pts.push(pts[0]);
+  const hl = lineObject(curveSegments([pts]), null, lineWidth() + 3, 0);
+  hl.material.color.set(0x111111);
+  selectionObjects.push(hl);
+  const fit = fitCurve(pl);
+  if (fit) {
+    const fl = lineObject(curveSegments([fit]), null, Math.max(1, lineWidth() * 0.6), 5);
+    fl.material.color.set(0xffffff);
+    selectionObjects.push(fl);
+  }
+  if (pl.plane) {
+    // A patch of the fitted plane around the polyline.
+    const n = pl.plane.slice(0, 3);
+    const e1 = unit(sub(fit[fit.length - 1], fit[0]));
+    const e2 = unit(cross(n, e1));
+    const o = fit.reduce((s, p) => add(s, mul(p, 1 / fit.length)), [0, 0, 0]);
+    let a0 = Infinity, a1 = -Infinity, b0 = Infinity, b1 = -Infinity;
+    for (const p of fit) {
+      const q = sub(p, o), a = dot(q, e1), b = dot(q, e2);
+      a0 = Math.min(a0, a); a1 = Math.max(a1, a); b0 = Math.min(b0, b); b1 = Math.max(b1, b);
+    }
+    const m = 0.1 * (a1 - a0) + 1e-9;
+    a0 -= m; a1 += m; b0 -= m; b1 += m;
+    const corner = (a, b) => add(o, add(mul(e1, a), mul(e2, b)));
+    const quad = [corner(a0, b0), corner(a1, b0), corner(a1, b1), corner(a0, b1)];
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(quad.flat()), 3));
+    g.setIndex([0, 1, 2, 0, 2, 3]);
+    const patch = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: 0xffe9a8,
+      transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false }));
+    patch.renderOrder = 6;
+    selectionObjects.push(patch);
+  } else if (pl.circle && pl.circle[6] > 0 && isFinite(pl.circle[6])) {
+    const o = sub(pl.circle.slice(0, 3), center), a = unit(pl.circle.slice(3, 6)), r = pl.circle[6];
+    const u = unit(cross(a, Math.abs(a[0]) < 0.9 ? [1, 0, 0] : [0, 1, 0])), w = cross(a, u);
+    const ring = [];
+    for (let s = 0; s <= 128; ++s) {
+      const t = (2 * Math.PI * s) / 128;
+      ring.push(add(o, add(mul(u, r * Math.cos(t)), mul(w, r * Math.sin(t)))));
+    }
+    const cl = lineObject(curveSegments([ring]), null, 1.5, 5);
+    cl.material.color.set(0xffcc55);
+    selectionObjects.push(cl);
+  }
+  for (const o of selectionObjects) scene.add(o);
+  const rows = figures.map((f) => `<tr><td>${f.label}</td><td>${fmt(pl.values[f.key])}</td>
+    <td>${fmt(pl.values[f.key] != null ? pl.values[f.key] * f.scale : null)}</td></tr>`).join('');
+  const fitText = pl.plane ? `plane n=(${pl.plane.slice(0, 3).map(fmt)}), d=${fmt(pl.plane[3])}`
+    : pl.circle ? `circle c=(${pl.circle.slice(0, 3).map(fmt)}), r=${fmt(pl.circle[6])}` : 'no fit';
+  $('selection').innerHTML = `<b>L${pl.family}(${pl.index})${pl.part ? ' part ' + pl.part : ''}</b>,
+    ${pl.vertices.length} vertices${pl.closed ? ', closed' : ''}<br>asked: ${pl.properties.join(', ') || '–'}
+    <br>${fitText}<table><tr><th></th><th>abs.</th><th>rel.</th></tr>${rows}</table>
+    <button id="unselect">clear</button>`;
+  $('unselect').onclick = () => { clearSelection(); $('selection').textContent = ''; render(); };
+  render();
+}
+const raycaster = new THREE.Raycaster();
+let down = null;
+renderer.domElement.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
+renderer.domElement.addEventListener('pointerup', (e) => {
+  if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4) return;
+  const r = renderer.domElement.getBoundingClientRect();
+  raycaster.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1,
+    -((e.clientY - r.top) / r.height) * 2 + 1), camera);
+  const objs = families.filter((f) => f.visible && f.object).map((f) => f.object);
+  const hit = raycaster.intersectObjects(objs, false)[0];
+  if (!hit) return;
+  const fam = families[hit.object.userData.family - 1];
+  selectPolyline(fam.segPolyline[hit.faceIndex]);
+});
+
+// ---- panels
+$('summary').textContent = `${D.quality.numVertices} vertices, ${D.quality.numTriangles} triangles,
+  ${polylines.length} polylines; bbox diagonal ${fmt(D.quality.bboxDiagonal)} ${D.units}`;
+$('families').innerHTML = families.map((f) => `<label><input type="checkbox" data-family="${f.family}"
+  ${f.object ? 'checked' : 'disabled'}> <span class="swatch" style="background:${hex(D.familyColors[f.family - 1])}">
+  </span> L${f.family}</label>`).join('');
+for (const box of document.querySelectorAll('#families input'))
+  box.addEventListener('change', () => {
+    const fam = families[+box.dataset.family - 1];
+    fam.visible = box.checked;
+    if (fam.object) fam.object.visible = box.checked;
+    updateFits();
+    recolor();
+  });
+const q = D.quality;
+$('table').innerHTML = `<b>Quality (paper Fig. 11)</b><table><tr><th></th><th>L1</th><th>L2</th>
+  <th>L3</th><th>max</th><th>relative</th></tr>${q.rows.map((r) => `<tr><td>${r.label}</td>
+  ${r.family.map((v) => `<td>${fmt(v)}</td>`).join('')}<td>${fmt(r.absolute)}</td>
+  <td>${fmt(r.relative)}</td></tr>`).join('')}</table>
+  <div class="rel">relative: lengths ÷ bbox diagonal, curvatures × it</div>`;
+select.addEventListener('change', recolor);
+askedOnly.checked = true;
+askedOnly.addEventListener('change', recolor);
+$('showSurface').addEventListener('change', () => { if (surface) surface.visible = $('showSurface').checked; render(); });
+$('showBoundary').addEventListener('change', () => { if (boundary) boundary.visible = $('showBoundary').checked; render(); });
+$('showFits').addEventListener('change', () => { updateFits(); render(); });
+$('showSurface').disabled = !surface;
+$('showBoundary').disabled = !boundary;
+$('lineWidth').addEventListener('input', () => {
+  for (const f of families) if (f.object) f.object.material.linewidth = lineWidth();
+  if (fitsObject) fitsObject.material.linewidth = lineWidth() * 0.5;
+  render();
+});
+for (const b of document.querySelectorAll('[data-view]'))
+  b.addEventListener('click', () => setView(b.dataset.view));
+if (params.get('fits') === '1') $('showFits').checked = true;
+if (params.get('width')) $('lineWidth').value = params.get('width');
+for (const f of families) if (f.object) f.object.material.linewidth = lineWidth();
+
+function render() {
+  renderer.render(scene, camera);
+  sceneState.frames += 1;
+}
+controls.addEventListener('change', render);
+window.addEventListener('resize', () => {
+  camera.aspect = window.innerWidth / window.innerHeight;
+  camera.updateProjectionMatrix();
+  renderer.setSize(window.innerWidth, window.innerHeight);
+  render();
+});
+
+const tBuilt = performance.now();
+setView(still || 'iso');
+updateFits();
+recolor();
+sceneState.loadMs = performance.now();
+// Milliseconds since navigation: module start, data parsed, scene built, first frame drawn.
+sceneState.timings = { start: tStart, parsed: tParsed, built: tBuilt, drawn: sceneState.loadMs };
+sceneState.ready = true;

@@ -1,0 +1,10 @@
+# FreeCAD opens what `hexweb export` writes (issue 5): label "freecad".
+# The fixture compiles the export command itself, so it needs no hexweb_app change.
+add_executable(hexweb-export-fixture export_fixture.cpp
+               ${PROJECT_SOURCE_DIR}/apps/hexweb/export_command.cpp)
+target_include_directories(hexweb-export-fixture PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hexweb-export-fixture PRIVATE hexweb::io hexweb_warnings)
+set(_fc_dir ${CMAKE_CURRENT_BINARY_DIR}/freecad_export)
+add_test(NAME freecad_opens_export
+         COMMAND sh -c "rm -rf '${_fc_dir}' && '$<TARGET_FILE:hexweb-export-fixture>' '${_fc_dir}' && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/check_export.py' '${_fc_dir}'")
+set_tests_properties(freecad_opens_export PROPERTIES LABELS freecad TIMEOUT 120)

@@ -1,0 +1,550 @@
+// io/cad: exact members, ribs, strips, nodes, tri-hex, STEP/IGES/layout/cut list (issue 5).
+#include <BRepAdaptor_Curve.hxx>
+#include <BRepBndLib.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <TopoDS_Compound.hxx>
+#include <GeomAdaptor_Curve.hxx>
+#include <Bnd_Box.hxx>
+#include <GCPnts_AbscissaPoint.hxx>
+#include <GProp_GProps.hxx>
+#include <Geom_BSplineCurve.hxx>
+#include <Geom_Plane.hxx>
+#include <Geom_TrimmedCurve.hxx>
+#include <Geom_Circle.hxx>
+#include <IGESControl_Reader.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <STEPCAFControl_Reader.hxx>
+#include <TDF_ChildIterator.hxx>
+#include <TDF_LabelSequence.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "io/cad/export.h"
+#include "io/job.h"
+#include "io/output_dir.h"
+#include "tests/io/cad/test_webs.h"
+#include "tests/io/temp_dir.h"
+
+namespace hexweb::io::cad {
+namespace {
+
+using testing::cylinderWeb;
+using testing::heightFieldWeb;
+using io::testing::TempDir;
+
+ExportOptions opts(bool profiles = true, bool strips = false) {
+  ExportOptions o;
+  o.step = o.iges = o.cutlist = true;
+  if (profiles) o.profiles = ProfileOptions{0.05, 0.01};
+  if (strips) o.strips = StripOptions{0.04};
+  o.file = "job.json";
+  return o;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool valid(const TopoDS_Shape& s) { return BRepCheck_Analyzer(s).IsValid(); }
+
+double volume(const TopoDS_Shape& s) {
+  GProp_GProps g;
+  BRepGProp::VolumeProperties(s, g);
+  return g.Mass();
+}
+
+int count(const TopoDS_Shape& s, TopAbs_ShapeEnum what, TopAbs_ShapeEnum avoid = TopAbs_SHAPE) {
+  int n = 0;
+  for (TopExp_Explorer e(s, what, avoid); e.More(); e.Next()) ++n;
+  return n;
+}
+
+// Distance of a point to the member's plane.
+double planeDistance(const gp_Ax3& ax, const gp_Pnt& p) {
+  return std::abs(gp_Vec(ax.Location(), p).Dot(gp_Vec(ax.Direction())));
+}
+
+// Max distance to the plane of the poles (B-spline) or end points (lines) of all edges.
+double maxEdgeDistance(const TopoDS_Shape& s, const gp_Ax3& ax) {
+  double m = 0;
+  for (TopExp_Explorer e(s, TopAbs_EDGE); e.More(); e.Next()) {
+    double a, b;
+    const Handle(Geom_Curve) c = BRep_Tool::Curve(TopoDS::Edge(e.Current()), a, b);
+    if (c.IsNull()) continue;
+    const TopLoc_Location& loc = e.Current().Location();
+    if (auto bs = Handle(Geom_BSplineCurve)::DownCast(c)) {
+      for (int k = 1; k <= bs->NbPoles(); ++k)
+        m = std::max(m, planeDistance(ax, bs->Pole(k).Transformed(loc.Transformation())));
+    } else {
+      m = std::max(m, planeDistance(ax, c->Value(a).Transformed(loc.Transformation())));
+      m = std::max(m, planeDistance(ax, c->Value(b).Transformed(loc.Transformation())));
+    }
+  }
+  return m;
+}
+
+TEST(CadOptions, ParsesEveryKey) {
+  const auto j = nlohmann::json::parse(R"({"step": true, "iges": true, "layout": true,
+      "cutlist": true, "profiles": {"depth": 0.1, "thickness": 0.02}, "strips": {"height": 0.03},
+      "sheet": {"width": 2.5, "height": 1.25, "margin": 0.02},
+      "trihex": {"every": 3, "offsets": [0, 1, 2]}})");
+  const ExportOptions o = parseExportOptions(j, "job.json");
+  EXPECT_TRUE(o.step && o.iges && o.layout && o.cutlist);
+  EXPECT_DOUBLE_EQ(o.profiles->depth, 0.1);
+  EXPECT_DOUBLE_EQ(o.profiles->thickness, 0.02);
+  EXPECT_DOUBLE_EQ(o.strips->height, 0.03);
+  EXPECT_DOUBLE_EQ(o.sheet.width, 2.5);
+  EXPECT_EQ(o.trihex->every, 3);
+  EXPECT_EQ(o.trihex->offsets[2], 2);
+  const ExportOptions k =
+      parseExportOptions(nlohmann::json::parse(R"({"trihex": {"keep": {"1": [0, 4]}}})"), "j");
+  EXPECT_TRUE(k.trihex->keeps(1, 4));
+  EXPECT_FALSE(k.trihex->keeps(1, 2));
+  EXPECT_FALSE(k.trihex->keeps(2, 0));
+  EXPECT_TRUE(parseExportOptions(nlohmann::json::parse(R"({"trihex": true})"), "j").trihex);
+  EXPECT_FALSE(parseExportOptions(nlohmann::json::parse(R"({"trihex": false})"), "j").trihex);
+}
+
+TEST(CadOptions, BadValuesNameFileAndField) {
+  const auto err = [](const char* text) {
+    return errorOf([&] { parseExportOptions(nlohmann::json::parse(text), "job.json"); });
+  };
+  EXPECT_EQ(err(R"({"profiles": {"depth": -1}})"),
+            "job.json: export.profiles.depth: expected > 0, got -1");
+  EXPECT_EQ(err(R"({"profiles": {"thickness": 0}})"),
+            "job.json: export.profiles.thickness: expected > 0, got 0");
+  EXPECT_NE(err(R"({"strips": {"height": "a"}})").find("export.strips.height"), std::string::npos);
+  EXPECT_NE(err(R"({"sheet": {"width": 1}})").find("export.sheet"), std::string::npos);
+  EXPECT_NE(err(R"({"trihex": {"every": 2, "offsets": [0, 0, 2]}})").find("export.trihex.offsets[2]"),
+            std::string::npos);
+  EXPECT_NE(err(R"({"layout": true})").find("export:"), std::string::npos);
+  EXPECT_NE(err(R"({"profile": {}})").find("profile"), std::string::npos);
+  EXPECT_NE(err(R"({"trihex": {"keep": {"4": []}}})").find("export.trihex.keep"), std::string::npos);
+}
+
+TEST(CadMembers, PlanarMembersAreExactlyPlanarAndInterpolate) {
+  const lattice::Web web = heightFieldWeb(10);
+  const CadExport cad = buildExport(web, opts());
+  ASSERT_EQ(cad.set.members.size(), 10u + 10u + 17u);  // L3 of one vertex are no polylines
+  const double diag = cad.set.bboxDiagonal;
+  for (const Member& m : cad.set.members) {
+    ASSERT_EQ(m.kind, MemberKind::PlanarSpline) << m.name;
+    const auto bs = Handle(Geom_BSplineCurve)::DownCast(m.curve);
+    ASSERT_FALSE(bs.IsNull());
+    for (int k = 1; k <= bs->NbPoles(); ++k)
+      EXPECT_LE(planeDistance(*m.plane, bs->Pole(k)), 1e-9 * diag) << m.name;
+    for (size_t k = 0; k < m.vertices.size(); ++k) {
+      const gp_Pnt p = m.curve->Value(m.params[k]);
+      const Eigen::Vector3d v = web.V.row(m.vertices[k]);
+      EXPECT_LE((Eigen::Vector3d(p.X(), p.Y(), p.Z()) - v).norm(), 1e-9 * diag) << m.name;
+    }
+    // Length is OCCT's and stations are strictly increasing up to it.
+    EXPECT_NEAR(m.length, GCPnts_AbscissaPoint::Length(GeomAdaptor_Curve(m.curve)), 1e-12);
+    for (size_t k = 1; k < m.stations.size(); ++k) EXPECT_GT(m.stations[k], m.stations[k - 1]);
+    EXPECT_NEAR(m.stations.back(), m.length, 1e-9 * m.length);
+  }
+}
+
+TEST(CadMembers, NodesCarryStationsOfEveryMember) {
+  const CadExport cad = buildExport(heightFieldWeb(8), opts(false));
+  EXPECT_EQ(cad.set.nodes.size(), 64u);  // every vertex is on 2 or 3 lines
+  for (const Node& n : cad.set.nodes) {
+    EXPECT_GE(n.members.size(), 2u);
+    for (const auto& [m, s] : n.members) {
+      const Member& mb = cad.set.members[m];
+      const auto it = std::find(mb.vertices.begin(), mb.vertices.end(), n.vertex);
+      ASSERT_NE(it, mb.vertices.end());
+      EXPECT_DOUBLE_EQ(s, mb.stations[it - mb.vertices.begin()]);
+    }
+  }
+  for (const Member& m : cad.set.members)
+    for (size_t k = 1; k < m.nodes.size(); ++k) {
+      const auto station = [&](int nd) {
+        for (const auto& [mm, s] : cad.set.nodes[nd].members)
+          if (cad.set.members[mm].name == m.name) return s;
+        return -1.0;
+      };
+      EXPECT_GT(station(m.nodes[k]), station(m.nodes[k - 1]));
+    }
+}
+
+TEST(CadRibs, ValidPlanarPlatesOnTheInside) {
+  const lattice::Web web = heightFieldWeb(10);
+  const CadExport cad = buildExport(web, opts());
+  ASSERT_EQ(cad.ribs.size(), cad.set.members.size());
+  const double diag = cad.set.bboxDiagonal;
+  for (const Rib& r : cad.ribs) {
+    const Member& m = cad.set.members[r.member];
+    EXPECT_TRUE(valid(r.face)) << r.name;
+    EXPECT_TRUE(valid(r.solid)) << r.name;
+    EXPECT_TRUE(valid(r.flat)) << r.name;
+    EXPECT_LE(maxEdgeDistance(r.face, r.plane), 1e-9 * diag) << r.name;
+    EXPECT_GT(r.area, 0.5 * 0.05 * m.length);
+    EXPECT_NEAR(volume(r.solid), r.area * 0.01, 1e-6 * r.area * 0.01) << r.name;
+    // The rib hangs to the inside: its centroid is below the member along the normal.
+    GProp_GProps g;
+    BRepGProp::SurfaceProperties(r.face, g);
+    const gp_Pnt c = g.CentreOfMass();
+    double side = 0;
+    for (int v : m.vertices)
+      side += (Eigen::Vector3d(c.X(), c.Y(), c.Z()) - Eigen::Vector3d(web.V.row(v))).dot(
+          cad.set.normals.row(v).transpose());
+    EXPECT_LT(side, 0) << r.name;
+    // Two cap faces on planes at +-thickness/2.
+    int caps = 0;
+    for (TopExp_Explorer e(r.solid, TopAbs_FACE); e.More(); e.Next()) {
+      const auto pl = Handle(Geom_Plane)::DownCast(BRep_Tool::Surface(TopoDS::Face(e.Current())));
+      if (pl.IsNull() || !pl->Axis().Direction().IsParallel(r.plane.Direction(), 1e-9)) continue;
+      const double d = gp_Vec(r.plane.Location(), pl->Location()).Dot(gp_Vec(r.plane.Direction()));
+      EXPECT_NEAR(std::abs(d), 0.005, 1e-12);
+      ++caps;
+    }
+    EXPECT_EQ(caps, 2) << r.name;
+  }
+}
+
+TEST(CadRibs, ArcsAreExactAndClosedRibsAreRings) {
+  const double R = 1.0, depth = 0.05, t = 0.01;
+  const CadExport cad = buildExport(cylinderWeb(24, 5, R), opts());
+  int arcs = 0;
+  for (const Rib& r : cad.ribs) {
+    const Member& m = cad.set.members[r.member];
+    ASSERT_EQ(m.kind, MemberKind::Arc);
+    EXPECT_FALSE(Handle(Geom_Circle)::DownCast(m.curve).IsNull());
+    EXPECT_NEAR(m.length, 2 * M_PI * R, 1e-9);
+    EXPECT_TRUE(valid(r.solid)) << r.name;
+    // Ring toward the axis (the inside of the cylinder): exact volume.
+    EXPECT_NEAR(volume(r.solid), M_PI * (R * R - (R - depth) * (R - depth)) * t, 1e-9);
+    ++arcs;
+  }
+  EXPECT_EQ(arcs, 5);
+}
+
+TEST(CadRibs, DepthBeyondCurvatureIsAnError) {
+  ExportOptions o = opts();
+  o.profiles->depth = 0.95;
+  EXPECT_NE(errorOf([&] { buildExport(cylinderWeb(24, 3, 1.0), o); })
+                .find("job.json: export.profiles.depth:"),
+            std::string::npos);
+}
+
+// The developed strip is a band of width h about a line, within the reported error.
+void expectStraightBand(const Strip& s, double h, double length) {
+  std::vector<gp_Pnt> ends;
+  std::vector<TopoDS_Edge> longEdges;
+  for (TopExp_Explorer e(s.developed, TopAbs_EDGE); e.More(); e.Next()) {
+    BRepAdaptor_Curve c(TopoDS::Edge(e.Current()));
+    if (c.GetType() == GeomAbs_Line) continue;
+    longEdges.push_back(TopoDS::Edge(e.Current()));
+  }
+  ASSERT_EQ(longEdges.size(), 2u);
+  BRepAdaptor_Curve a(longEdges[0]), b(longEdges[1]);
+  const gp_Pnt m0((a.Value(a.FirstParameter()).XYZ() + b.Value(b.FirstParameter()).XYZ()) / 2);
+  const gp_Pnt m1((a.Value(a.LastParameter()).XYZ() + b.Value(b.LastParameter()).XYZ()) / 2);
+  const gp_Vec d = gp_Vec(m0, m1).Normalized();
+  for (const auto* c : {&a, &b})
+    for (int k = 0; k <= 200; ++k) {
+      const double u = c->FirstParameter() + (c->LastParameter() - c->FirstParameter()) * k / 200;
+      const gp_Vec w(m0, c->Value(u));
+      const double dist = std::abs(w.X() * d.Y() - w.Y() * d.X());
+      EXPECT_NEAR(dist, h / 2, 2 * s.straightnessError + 1e-6 * length) << s.name;
+    }
+}
+
+TEST(CadStrips, GeodesicHelicesDevelopStraight) {
+  const CadExport cad = buildExport(cylinderWeb(24, 7, 1.0), opts(false, true));
+  ASSERT_EQ(cad.strips.size(), 2u * 24u);
+  for (const Strip& s : cad.strips) {
+    const Member& m = cad.set.members[s.member];
+    EXPECT_TRUE(valid(s.face)) << s.name;
+    EXPECT_TRUE(valid(s.developed)) << s.name;
+    EXPECT_LT(s.straightnessError, 1e-5 * m.length) << s.name;
+    EXPECT_NEAR(s.developedLength, m.length, 1e-3 * m.length) << s.name;
+    expectStraightBand(s, 0.04, m.length);
+  }
+}
+
+TEST(CadStrips, NonGeodesicStripsAreVisiblyCurved) {
+  const CadExport geo = buildExport(cylinderWeb(24, 7, 1.0), opts(false, true));
+  const CadExport cad = buildExport(heightFieldWeb(10, 0.1, true), opts(false, true));
+  ASSERT_EQ(cad.strips.size(), 10u);
+  double worst = 0, geoWorst = 0;
+  for (const Strip& s : geo.strips) geoWorst = std::max(geoWorst, s.straightnessError);
+  for (const Strip& s : cad.strips) {
+    EXPECT_TRUE(valid(s.face));
+    worst = std::max(worst, s.straightnessError);
+    expectStraightBand(s, 0.04, cad.set.members[s.member].length);
+  }
+  EXPECT_GT(worst, 100 * geoWorst);
+}
+
+// Faces of the tri-hex arrangement: triangles of the lattice joined across edges that are on
+// no kept member; the corners of each closed face are the nodes among its vertices.
+TEST(CadTriHex, KeptMembersBoundTrianglesAndHexagons) {
+  ExportOptions o = opts(false);
+  o.trihex = TriHexOptions{};
+  const lattice::Web web = heightFieldWeb(14);
+  const CadExport cad = buildExport(web, o);
+  for (const Member& m : cad.set.members)
+    EXPECT_TRUE(TriHexOptions{}.keeps(m.family, m.index));
+  std::set<int> nodeVerts;
+  for (const Node& n : cad.set.nodes) {
+    EXPECT_EQ(n.members.size(), 2u);  // never three lines through one point
+    nodeVerts.insert(n.vertex);
+  }
+  std::set<std::pair<int, int>> kept;
+  for (const Member& m : cad.set.members)
+    for (size_t k = 0; k + 1 < m.vertices.size(); ++k)
+      kept.insert(std::minmax(m.vertices[k], m.vertices[k + 1]));
+  const auto& T = web.lattice.triangles();
+  std::map<std::pair<int, int>, std::vector<int>> edgeTris;
+  for (size_t t = 0; t < T.size(); ++t)
+    for (int e = 0; e < 3; ++e) edgeTris[std::minmax(T[t][e], T[t][(e + 1) % 3])].push_back(t);
+  std::vector<int> comp(T.size(), -1);
+  std::map<int, int> corners;  // closed face size -> count
+  for (size_t s = 0; s < T.size(); ++s) {
+    if (comp[s] >= 0) continue;
+    std::vector<int> stack{static_cast<int>(s)}, faceTris;
+    comp[s] = static_cast<int>(s);
+    bool open = false;
+    while (!stack.empty()) {
+      const int t = stack.back();
+      stack.pop_back();
+      faceTris.push_back(t);
+      for (int e = 0; e < 3; ++e) {
+        const auto key = std::minmax(T[t][e], T[t][(e + 1) % 3]);
+        const auto& nb = edgeTris[key];
+        if (nb.size() == 1) open = !kept.count(key) || open;
+        if (kept.count(key)) continue;
+        if (nb.size() == 1) continue;
+        for (int u : nb)
+          if (comp[u] < 0) comp[u] = static_cast<int>(s), stack.push_back(u);
+      }
+    }
+    if (open) continue;
+    std::set<int> c;
+    for (int t : faceTris)
+      for (int v : T[t])
+        if (nodeVerts.count(v)) c.insert(v);
+    ++corners[static_cast<int>(c.size())];
+  }
+  EXPECT_GT(corners[3], 10);
+  EXPECT_GT(corners[6], 10);
+  EXPECT_EQ(corners.size(), 2u) << "only triangles and hexagons";
+}
+
+TEST(CadTriHex, ListFormAndEmptySelection) {
+  ExportOptions o = opts(false);
+  o.trihex = TriHexOptions{};
+  o.trihex->keep = std::array<std::vector<int>, 3>{std::vector<int>{0, 2}, {}, {5}};
+  const CadExport cad = buildExport(heightFieldWeb(8), o);
+  ASSERT_EQ(cad.set.members.size(), 3u);
+  o.trihex->keep = std::array<std::vector<int>, 3>{std::vector<int>{100}, {}, {}};
+  EXPECT_NE(errorOf([&] { buildExport(heightFieldWeb(8), o); }).find("job.json: export.trihex:"),
+            std::string::npos);
+}
+
+struct StepContent {
+  TopoDS_Shape shape;
+  std::map<std::string, TopoDS_Shape> named;  // part names -> shapes
+};
+
+StepContent readStep(const std::filesystem::path& p) {
+  Handle(TDocStd_Document) doc;
+  XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+  XCAFDoc_DocumentTool::SetLengthUnit(doc, 1.0);
+  STEPCAFControl_Reader r;
+  Interface_Static::SetCVal("xstep.cascade.unit", "M");  // read in metres, as written
+  r.SetNameMode(true);
+  EXPECT_EQ(r.ReadFile(p.c_str()), IFSelect_RetDone);
+  EXPECT_TRUE(r.Transfer(doc));
+  const Handle(XCAFDoc_ShapeTool) st = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+  StepContent c;
+  TDF_LabelSequence shapes;
+  st->GetShapes(shapes);
+  TopoDS_Compound all;
+  BRep_Builder b;
+  b.MakeCompound(all);
+  TDF_LabelSequence free;
+  st->GetFreeShapes(free);
+  for (int k = 1; k <= free.Length(); ++k) b.Add(all, st->GetShape(free.Value(k)));
+  for (int k = 1; k <= shapes.Length(); ++k) {
+    Handle(TDataStd_Name) n;
+    if (!shapes.Value(k).FindAttribute(TDataStd_Name::GetID(), n)) continue;
+    const TCollection_AsciiString s(n->Get());
+    c.named[s.ToCString()] = st->GetShape(shapes.Value(k));
+  }
+  c.shape = all;
+  return c;
+}
+
+std::vector<double> solidVolumes(const TopoDS_Shape& s) {
+  std::vector<double> v;
+  for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) v.push_back(volume(e.Current()));
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::vector<std::vector<std::string>> readCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cell;
+    std::istringstream l(line);
+    while (std::getline(l, cell, ',')) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+TEST(CadFiles, StepAndIgesRoundTrip) {
+  TempDir tmp;
+  ExportOptions o = opts(true, true);
+  o.layout = true;
+  const lattice::Web web = heightFieldWeb(8, 0.1, true);
+  const CadExport cad = buildExport(web, o);
+  {
+    OutputDir out(tmp / "out");
+    const ExportSummary s = addExportFiles(web, o, out);
+    EXPECT_EQ(s.members, static_cast<int>(cad.set.members.size()));
+    out.commit();
+  }
+  const int members = static_cast<int>(cad.set.members.size());
+  const int ribs = static_cast<int>(cad.ribs.size());
+  int faces = 0;
+  for (const Rib& r : cad.ribs) faces += count(r.solid, TopAbs_FACE);
+  faces += static_cast<int>(cad.strips.size());
+  std::vector<double> vols;
+  for (const Rib& r : cad.ribs) vols.push_back(volume(r.solid));
+  std::sort(vols.begin(), vols.end());
+
+  const StepContent step = readStep(tmp / "out" / "web.step");
+  EXPECT_TRUE(valid(step.shape));
+  EXPECT_EQ(count(step.shape, TopAbs_SOLID), ribs);
+  EXPECT_EQ(count(step.shape, TopAbs_FACE), faces);
+  EXPECT_EQ(count(step.shape, TopAbs_EDGE, TopAbs_FACE), members);
+  const std::vector<double> sv = solidVolumes(step.shape);
+  ASSERT_EQ(sv.size(), vols.size());
+  for (size_t k = 0; k < sv.size(); ++k) EXPECT_NEAR(sv[k], vols[k], 1e-4 * vols[k]);
+  for (const char* name : {"web", "L1", "L2", "L3", "nodes"}) EXPECT_TRUE(step.named.count(name)) << name;
+  for (const Rib& r : cad.ribs) EXPECT_TRUE(step.named.count(r.name)) << r.name;
+  for (const Strip& s : cad.strips) EXPECT_TRUE(step.named.count(s.name)) << s.name;
+
+  // Cut list lengths = OCCT lengths of the member curves read back from the STEP file.
+  const auto rows = readCsv(io::testing::readFile(tmp / "out" / "cutlist.csv"));
+  ASSERT_EQ(rows.size(), static_cast<size_t>(members) + 1);
+  ASSERT_EQ(rows[0][7], "length");
+  for (size_t k = 1; k < rows.size(); ++k) {
+    const auto it = step.named.find(rows[k][0]);
+    ASSERT_NE(it, step.named.end()) << rows[k][0];
+    TopExp_Explorer e(it->second, TopAbs_EDGE);
+    ASSERT_TRUE(e.More());
+    const double len = GCPnts_AbscissaPoint::Length(BRepAdaptor_Curve(TopoDS::Edge(e.Current())));
+    EXPECT_NEAR(std::stod(rows[k][7]), len, 1e-6 * len) << rows[k][0];
+    // Node stations increase along the member.
+    std::istringstream nodes(rows[k].back());
+    std::string item;
+    double last = -1;
+    while (std::getline(nodes, item, ';')) {
+      const double s = std::stod(item.substr(item.find('@') + 1));
+      EXPECT_GT(s, last);
+      last = s;
+    }
+  }
+
+  IGESControl_Reader ig;
+  Interface_Static::SetCVal("xstep.cascade.unit", "M");
+  ASSERT_EQ(ig.ReadFile((tmp / "out" / "web.igs").c_str()), IFSelect_RetDone);
+  ig.TransferRoots();
+  const TopoDS_Shape igs = ig.OneShape();
+  EXPECT_TRUE(valid(igs));
+  EXPECT_EQ(count(igs, TopAbs_SOLID), ribs);
+  EXPECT_EQ(count(igs, TopAbs_FACE), faces);
+  EXPECT_EQ(count(igs, TopAbs_EDGE, TopAbs_FACE), members);
+  const std::vector<double> iv = solidVolumes(igs);
+  ASSERT_EQ(iv.size(), vols.size());
+  for (size_t k = 0; k < iv.size(); ++k) EXPECT_NEAR(iv[k], vols[k], 1e-4 * vols[k]);
+
+  // Layout: every profile flat on z in [0, thickness], inside its sheet, no overlaps.
+  const StepContent lay = readStep(tmp / "out" / "layout.step");
+  EXPECT_TRUE(valid(lay.shape));
+  EXPECT_EQ(count(lay.shape, TopAbs_SOLID), ribs);
+  const std::string svg = io::testing::readFile(tmp / "out" / "layout.svg");
+  for (const Rib& r : cad.ribs) {
+    ASSERT_TRUE(lay.named.count(r.name));
+    EXPECT_NE(svg.find(">" + r.name + "<"), std::string::npos);
+    Bnd_Box box;
+    BRepBndLib::AddOptimal(lay.named.at(r.name), box, false);
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    EXPECT_NEAR(z0, 0, 1e-7);
+    EXPECT_NEAR(z1, 0.01, 1e-7);
+  }
+  const Layout& L = cad.layout;
+  for (size_t a = 0; a < L.placements.size(); ++a) {
+    const Placement& p = L.placements[a];
+    for (const auto& poly : p.outline)
+      for (const auto& q : poly) {
+        EXPECT_GE(q[0], L.margin - 1e-9);
+        EXPECT_LE(q[0], L.sheetWidth - L.margin + 1e-9);
+        EXPECT_GE(q[1] - p.sheet * L.sheetPitch, L.margin - 1e-9);
+        EXPECT_LE(q[1] - p.sheet * L.sheetPitch, L.sheetHeight - L.margin + 1e-9);
+      }
+  }
+}
+
+TEST(CadFiles, BadOptionsWriteNothing) {
+  TempDir tmp;
+  const lattice::Web web = heightFieldWeb(8);
+  ExportOptions o = opts();
+  o.layout = true;
+  o.sheet = SheetOptions{0.3, 0.2, 0.01};
+  {
+    OutputDir out(tmp / "out");
+    EXPECT_NE(errorOf([&] { addExportFiles(web, o, out); }).find("job.json: export.sheet:"),
+              std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp / "out"));
+  ExportOptions deep = opts();
+  deep.profiles->depth = 50;
+  {
+    OutputDir out(tmp / "out");
+    EXPECT_NE(errorOf([&] { addExportFiles(web, deep, out); }).find("export.profiles.depth"),
+              std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp / "out"));
+  // An output path below a file cannot be written: refused before any work.
+  const auto file = tmp.write("a-file", "x");
+  EXPECT_NE(errorOf([&] { OutputDir out(file / "out"); }).find("a-file"), std::string::npos);
+  // No staging folder is left behind either.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(tmp.path()),
+                          std::filesystem::directory_iterator()),
+            1);
+}
+
+}  // namespace
+}  // namespace hexweb::io::cad
