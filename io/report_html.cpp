@@ -25,11 +25,13 @@ json opt(const std::optional<double>& v) {
   return v ? json(static_cast<float>(*v)) : json(nullptr);
 }
 
-// Coordinates relative to `origin` as float: enough for display, half the size of doubles.
-json pointsJson(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& origin) {
+// Coordinates relative to `origin` as integers in units of `step` (the page multiplies them
+// back): a third of the text of floats, so a 13k-vertex page parses in a fraction of the time.
+json pointsJson(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& origin,
+                double step) {
   json a = json::array();
   for (const auto& p : pts)
-    for (int c = 0; c < 3; ++c) a.push_back(static_cast<float>(p[c] - origin[c]));
+    for (int c = 0; c < 3; ++c) a.push_back(std::llround((p[c] - origin[c]) / step));
   return a;
 }
 
@@ -128,6 +130,8 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
       nv ? Eigen::Vector3d(0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff()).transpose())
          : Eigen::Vector3d::Zero();
   const double diag = q.bboxDiagonal > 0.0 ? q.bboxDiagonal : 1.0;
+  // 2^-20 of the diagonal (35 µm on a 35 m web) for positions; 1/16 of it for distances.
+  const double step = diag / 1048576.0, distanceStep = step / 16.0;
 
   std::vector<double> distance;
   if (surface && nv) {
@@ -143,12 +147,14 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
   d["title"] = title;
   d["units"] = web.units;
   d["origin"] = {origin.x(), origin.y(), origin.z()};
+  d["scale"] = step;
+  d["distanceScale"] = distanceStep;
   std::vector<Eigen::Vector3d> pts(nv);
   for (int v = 0; v < nv; ++v) pts[v] = V.row(v).transpose();
-  d["vertices"] = pointsJson(pts, origin);
+  d["vertices"] = pointsJson(pts, origin, step);
   if (surface) {
     json vd = json::array();
-    for (double x : distance) vd.push_back(static_cast<float>(x));
+    for (double x : distance) vd.push_back(std::llround(x / distanceStep));
     d["vertexDistance"] = vd;
   } else {
     d["vertexDistance"] = nullptr;
@@ -230,12 +236,12 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
     json tri = json::array();
     for (Eigen::Index t = 0; t < SF.rows(); ++t)
       for (int c = 0; c < 3; ++c) tri.push_back(SF(t, c));
-    d["surface"] = {{"vertices", pointsJson(sp, origin)}, {"triangles", tri}};
+    d["surface"] = {{"vertices", pointsJson(sp, origin, step)}, {"triangles", tri}};
   } else {
     d["surface"] = nullptr;
   }
   if (boundary)
-    d["boundary"] = {{"points", pointsJson(boundary->points(), origin)},
+    d["boundary"] = {{"points", pointsJson(boundary->points(), origin, step)},
                      {"closed", boundary->closed()}};
   else
     d["boundary"] = nullptr;

@@ -58,7 +58,8 @@ std::vector<JsonPathStep> parseJsonPath(const std::string& path, const std::stri
       if (close == std::string::npos) bad("no ] after [");
       const std::string digits = path.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.size() > 6 ||
-          !std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(c); }))
+          !std::all_of(digits.begin(), digits.end(),
+                       [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }))
         bad("an index must be a number");
       if (steps.empty()) bad("an index needs a key before it");
       JsonPathStep s;
@@ -113,7 +114,8 @@ bool setJsonPath(OJson& doc, const std::string& path, const OJson& value,
     } else {
       if (!node->is_object())
         fail(where, inQuotes(walked) + " is " + typeName(*node) +
-                        " in the base job, not an object, so " + inQuotes(path) + " does not exist");
+                        " in the base job, not an object, so " + inQuotes(path) +
+                        " does not exist");
       walked += (walked.empty() ? "" : ".") + step.key;
       const auto it = node->find(step.key);
       if (it == node->end()) {

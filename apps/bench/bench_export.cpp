@@ -4,16 +4,16 @@
 //   hexweb-bench-export [--runs N] [WEB.json [JOB.json]]
 // Without a web: a 116 x 116 lattice (13456 vertices, 463 members) on a smooth height field,
 // every polyline exactly planar in a vertical plane.
+#include <unistd.h>
+
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
-
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -53,6 +53,9 @@ lattice::Web syntheticWeb(int n) {
   return w;
 }
 
+// CPU seconds of the process (all threads): less sensitive to a shared machine than wall time.
+double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -79,12 +82,14 @@ int main(int argc, char** argv) {
       opt.profiles = io::cad::ProfileOptions{0.05, 0.01};
       opt.sheet = io::cad::SheetOptions{13.0, 2.5, 0.01};
     }
-    const fs::path dir = fs::temp_directory_path() / ("hexweb-bench-export-" + std::to_string(::getpid()));
-    std::vector<double> total;
+    const fs::path dir =
+        fs::temp_directory_path() / ("hexweb-bench-export-" + std::to_string(::getpid()));
+    std::vector<double> total, cpu;
     double tBuild = 0, tStep = 0, tIges = 0, tLayout = 0;
     io::cad::CadExport cad;
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpuSeconds();
       io::OutputDir out(dir);
       auto t = std::chrono::steady_clock::now();
       cad = io::cad::buildExport(web, opt);
@@ -102,14 +107,17 @@ int main(int argc, char** argv) {
       tLayout = seconds(t);
       out.commit();
       total.push_back(seconds(t0));
+      cpu.push_back(cpuSeconds() - c0);
     }
     std::sort(total.begin(), total.end());
+    std::sort(cpu.begin(), cpu.end());
     std::printf("export of %d vertices: %zu members, %zu ribs, %zu strips, %zu nodes, %d sheets\n",
                 web.lattice.numVertices(), cad.set.members.size(), cad.ribs.size(),
                 cad.strips.size(), cad.set.nodes.size(), cad.layout.sheets);
     std::printf("last run: build %.2f s, web.step %.2f s, web.igs %.2f s, layout+cutlist %.2f s\n",
                 tBuild, tStep, tIges, tLayout);
-    std::printf("median of %d runs: %.2f s (target <= 10 s)\n", runs, total[total.size() / 2]);
+    std::printf("median of %d runs: %.2f s wall, %.2f s CPU (target <= 10 s)\n", runs,
+                total[total.size() / 2], cpu[cpu.size() / 2]);
     std::error_code ec;
     fs::remove_all(dir, ec);
   } catch (const std::exception& e) {

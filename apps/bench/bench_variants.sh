@@ -34,7 +34,8 @@ cat >"$work/sweep.json" <<SWEEP
 { "format": "hexweb-sweep/1", "base": "job.json",
   "grid": { "properties[2].every": [1, 2, 3, 4], "fairing[0].weight": [0.005, 0.01, 0.02, 0.04] } }
 SWEEP
-vertices=$("$hexweb" dof "$work/job.json" --json | sed -n 's/.*"vertices": \([0-9]*\).*/\1/p' | head -1)
+dof=$("$hexweb" dof "$work/job.json" --json)
+vertices=$(sed -n 's/^  "vertices": \([0-9]*\).*/\1/p' <<<"$dof")
 declare -A wall cpu
 load0=$(cut -d' ' -f1 /proc/loadavg)
 for j in 1 2; do

@@ -43,8 +43,8 @@ int runExportCommand(const std::filesystem::path& web, const std::filesystem::pa
     std::fprintf(stderr,
                  "hexweb export: %d members, %d ribs, %d strips, %d nodes, %d sheets "
                  "(max strip straightness error %.3g) in %.2f s -> %s: %s\n",
-                 s.members, s.ribs, s.strips, s.nodes, s.sheets, s.maxStraightnessError,
-                 s.seconds, out.dir().string().c_str(), files.c_str());
+                 s.members, s.ribs, s.strips, s.nodes, s.sheets, s.maxStraightnessError, s.seconds,
+                 out.dir().string().c_str(), files.c_str());
   }
   return 0;
 }

@@ -120,6 +120,51 @@ bool meetsTargets(const analysis::QualityReport& q,
   return true;
 }
 
+// A cylinder lattice (j periodic, L1 closed) laid onto a reference of cylinder topology: the
+// axis runs through the centroids of its two boundary loops; vertex (i,j) starts at height
+// i/(rows-1) along it, at angle 2π(j + i/2)/around (the half step per row keeps the
+// triangles regular), and is moved to the surface point closest to a point far out along that
+// direction.
+lattice::Web cylinderWeb(const LoadedJob& lj) {
+  const io::JobSpec& job = lj.job;
+  if (!lj.surface) inputError(job, "lattice.domain", "'cylinder' needs reference.surface");
+  const auto loops = lj.surface->boundaryLoops();
+  if (loops.size() != 2)
+    inputError(job, "lattice.domain",
+               "'cylinder' needs a reference of cylinder topology (two boundary loops), " +
+                   job.reference.surface.filename().string() + " has " +
+                   std::to_string(loops.size()));
+  auto centroid = [](const std::vector<Eigen::Vector3d>& pts) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) c += p;
+    return Eigen::Vector3d(c / static_cast<double>(pts.size()));
+  };
+  Eigen::Vector3d c0 = centroid(loops[0]), c1 = centroid(loops[1]);
+  if (c0.z() > c1.z()) std::swap(c0, c1);
+  const Eigen::Vector3d axis = (c1 - c0).normalized();
+  if (!axis.allFinite()) inputError(job, "reference.surface", "the two boundary loops coincide");
+  const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
+  double far = 0.0;
+  const auto& SV = lj.surface->vertices();
+  for (Eigen::Index v = 0; v < SV.rows(); ++v) {
+    const Eigen::Vector3d d = SV.row(v).transpose() - c0;
+    far = std::max(far, (d - d.dot(axis) * axis).norm());
+  }
+  const int around = job.lattice.size[0], rows = job.lattice.size[1];
+  lattice::Web web;
+  web.lattice = lattice::Lattice::cylinder(around, rows);
+  web.V.resize(web.lattice.numVertices(), 3);
+  for (int v = 0; v < web.lattice.numVertices(); ++v) {
+    const lattice::IJ p = web.lattice.ij(v);
+    const double t = rows > 1 ? static_cast<double>(p.i) / (rows - 1) : 0.5;
+    const double a = 2.0 * M_PI * (p.j + 0.5 * p.i) / around;
+    const Eigen::Vector3d onAxis = c0 + t * (c1 - c0);
+    const Eigen::Vector3d out = onAxis + 3.0 * far * (std::cos(a) * u + std::sin(a) * w);
+    web.V.row(v) = lj.surface->closest(out).point.transpose();
+  }
+  return web;
+}
+
 }  // namespace
 
 LoadedJob loadJob(const std::filesystem::path& jobFile) {
@@ -183,7 +228,7 @@ lattice::Web initialWeb(const LoadedJob& lj) {
       for (int v = 0; v < fp.lattice.numVertices(); ++v)
         web.V.row(v) = frame.fromPlane(fp.planar[v]).transpose();
     } else if (domain == "cylinder") {
-      inputError(job, "lattice.domain", "'cylinder' is not supported by this build yet");
+      web = cylinderWeb(lj);
     } else {
       const auto& s = job.lattice.size;
       lattice::Lattice L = domain == "parallelogram" ? lattice::Lattice::parallelogram(s[0], s[1])
@@ -191,7 +236,7 @@ lattice::Web initialWeb(const LoadedJob& lj) {
                                                      : lattice::Lattice::triangle(s[0]);
       web = flatDomain(lj, L, frame, job.lattice.spacing);
     }
-    if (job.init.method == "project") {
+    if (job.init.method == "project" && domain != "cylinder") {
       if (!lj.surface) inputError(job, "init.method", "'project' needs reference.surface");
       for (int v = 0; v < web.V.rows(); ++v)
         web.V.row(v) = lj.surface->closest(web.V.row(v).transpose()).point.transpose();

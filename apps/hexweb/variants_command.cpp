@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -540,9 +541,10 @@ int runSweep(const fs::path& sweepFile, const fs::path& outDir, int jobs, const 
     if (timed > 0 && remaining > 0) {
       const double mean = sumTimes / timed;
       const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-      // Per-variant wall time over the workers; never below what the running ones still need.
-      double est = mean * remaining / std::min(jobs, remaining);
-      if (timed >= jobs) est = std::min(est, wall / timed * remaining);
+      // The observed throughput once every worker has finished one; before, the mean time of a
+      // variant spread over the workers.
+      const double est =
+          timed >= jobs ? wall / timed * remaining : mean * remaining / std::min(jobs, remaining);
       eta = clockText(est);
     } else if (remaining == 0) {
       eta = "0:00";

@@ -1,8 +1,8 @@
 #include "io/cad/export.h"
 
+#include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
-#include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRep_Builder.hxx>
@@ -21,11 +21,9 @@
 #include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <gp_Pnt.hxx>
-
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <gp_Pnt.hxx>
 #include <mutex>
 #include <sstream>
 
@@ -63,9 +61,12 @@ std::string igesUnit(const std::string& u) { return u == "in" ? "IN" : stepUnit(
 
 Quantity_Color familyColor(int family) {
   switch (family) {
-    case 1: return Quantity_Color(0.85, 0.20, 0.20, Quantity_TOC_RGB);
-    case 2: return Quantity_Color(0.20, 0.65, 0.25, Quantity_TOC_RGB);
-    default: return Quantity_Color(0.20, 0.35, 0.85, Quantity_TOC_RGB);
+    case 1:
+      return Quantity_Color(0.85, 0.20, 0.20, Quantity_TOC_RGB);
+    case 2:
+      return Quantity_Color(0.20, 0.65, 0.25, Quantity_TOC_RGB);
+    default:
+      return Quantity_Color(0.20, 0.35, 0.85, Quantity_TOC_RGB);
   }
 }
 
@@ -89,13 +90,14 @@ class Document {
   }
   void part(const TDF_Label& parent, const TopoDS_Shape& shape, const std::string& name,
             const Quantity_Color* color) {
-    const TDF_Label p = shapes_->AddShape(shape, false);
+    // No sub-shape map (makePrepare): nothing looks sub-shapes up, and it is costly.
+    const TDF_Label p = shapes_->AddShape(shape, false, false);
     TDataStd_Name::Set(p, TCollection_ExtendedString(name.c_str()));
     if (color) colors_->SetColor(p, *color, XCAFDoc_ColorGen);
     component(parent, p, name);
   }
   void finish() { shapes_->UpdateAssemblies(); }
-  const Handle(TDocStd_Document)& doc() const { return doc_; }
+  const Handle(TDocStd_Document) & doc() const { return doc_; }
 
  private:
   void component(const TDF_Label& parent, const TDF_Label& child, const std::string& name) {
@@ -113,9 +115,12 @@ void writeStep(Document& d, const std::string& units, const fs::path& path) {
   // Before the writer exists: it takes the output unit when it makes its model.
   Interface_Static::SetCVal("write.step.schema", "AP214IS");
   Interface_Static::SetCVal("write.step.unit", stepUnit(units).c_str());
+  // No p-curves: every face is a plane or an extrusion, where readers rebuild them at once;
+  // writing them costs about a third of the export time.
+  Interface_Static::SetIVal("write.surfacecurve.mode", 0);
   STEPCAFControl_Writer w;
   w.SetNameMode(true);
-  w.SetColorMode(!getenv("NOCOLOR"));
+  w.SetColorMode(true);
   if (!w.Transfer(d.doc(), STEPControl_AsIs))
     throw std::runtime_error("STEP export: cannot transfer the shapes");
   if (w.Write(path.c_str()) != IFSelect_RetDone)
@@ -128,11 +133,9 @@ void fillWebDocument(const CadExport& cad, Document& d) {
   const TDF_Label root = d.assembly("web", nullptr);
   std::array<TDF_Label, 3> fam;
   for (int r = 0; r < 3; ++r) fam[r] = d.assembly("L" + std::to_string(r + 1), &root);
-  std::array<bool, 3> used = {false, false, false};
   for (const Member& m : cad.set.members) {
     const Quantity_Color c = familyColor(m.family);
     d.part(fam[m.family - 1], memberEdge(m), m.name, &c);
-    used[m.family - 1] = true;
   }
   for (const Rib& r : cad.ribs) {
     const int f = cad.set.members[r.member].family;
@@ -144,15 +147,6 @@ void fillWebDocument(const CadExport& cad, Document& d) {
     const Quantity_Color c = familyColor(f);
     d.part(fam[f - 1], s.face, s.name, &c);
   }
-  if (!cad.set.nodes.empty() && !getenv("NONODES")) {
-    TopoDS_Compound nodes;
-    BRep_Builder b;
-    b.MakeCompound(nodes);
-    for (const Node& n : cad.set.nodes)
-      b.Add(nodes, BRepBuilderAPI_MakeVertex(gp_Pnt(n.point.x(), n.point.y(), n.point.z())).Vertex());
-    d.part(root, nodes, "nodes", nullptr);
-  }
-  (void)used;
   d.finish();
 }
 
@@ -181,8 +175,10 @@ CadExport buildExport(const lattice::Web& web, const ExportOptions& options) {
   }
   if (options.strips) cad.strips = buildStrips(cad.set, *options.strips);
   if (options.layout) {
-    for (const Rib& r : cad.ribs) cad.layoutItems.push_back({r.name, r.flat, cad.thickness});
-    for (const Strip& s : cad.strips) cad.layoutItems.push_back({s.name, s.developed, 0.0});
+    for (size_t k = 0; k < cad.ribs.size(); ++k)
+      cad.layoutItems.push_back(
+          {cad.ribs[k].name, cad.ribs[k].flat, cad.thickness, static_cast<int>(k)});
+    for (const Strip& s : cad.strips) cad.layoutItems.push_back({s.name, s.developed, 0.0, -1});
     cad.layout = packLayout(cad.layoutItems, options.sheet, options.file);
   }
   return cad;
@@ -223,10 +219,20 @@ void writeLayoutStep(const CadExport& cad, const fs::path& path) {
   }
   for (const Placement& p : L.placements) {
     const LayoutItem& it = cad.layoutItems[p.item];
-    const TopoDS_Shape placed = BRepBuilderAPI_Transform(it.flat, p.trsf, true).Shape();
-    const TopoDS_Shape shape =
-        it.thickness > 0 ? BRepPrimAPI_MakePrism(placed, gp_Vec(0, 0, it.thickness), true).Shape()
-                         : placed;
+    // The part itself, moved (a rigid location, no copy): a rib plate from its plane onto
+    // z in [0, thickness], a developed strip as it is.
+    TopoDS_Shape shape;
+    if (it.rib >= 0) {
+      const Rib& rib = cad.ribs[it.rib];
+      gp_Trsf toFlat;  // member plane -> XY, then up by half the thickness
+      toFlat.SetDisplacement(gp::XOY(), rib.plane);  // XY -> plane, as the rib was placed
+      toFlat.Invert();
+      gp_Trsf up;
+      up.SetTranslation(gp_Vec(0, 0, 0.5 * it.thickness));
+      shape = rib.solid.Moved(TopLoc_Location(p.trsf * up * toFlat));
+    } else {
+      shape = it.flat.Moved(TopLoc_Location(p.trsf));
+    }
     d.part(sheets[p.sheet], shape, it.name, nullptr);
   }
   d.finish();
@@ -246,7 +252,7 @@ std::string cutlistCsv(const CadExport& cad) {
     const Member& m = cad.set.members[i];
     std::string props;
     for (const auto& p : m.properties) props += (props.empty() ? "" : "+") + p;
-    const char* kind = m.kind == MemberKind::Arc ? "arc"
+    const char* kind = m.kind == MemberKind::Arc            ? "arc"
                        : m.kind == MemberKind::PlanarSpline ? "planar-spline"
                                                             : "spline";
     double developed = m.length;
@@ -284,6 +290,21 @@ std::string cutlistCsv(const CadExport& cad) {
   return o.str();
 }
 
+std::string nodesCsv(const CadExport& cad) {
+  std::ostringstream o;
+  o << "node,vertex,x,y,z,members\n";
+  for (size_t k = 0; k < cad.set.nodes.size(); ++k) {
+    const Node& n = cad.set.nodes[k];
+    o << k << "," << n.vertex << "," << num(n.point.x()) << "," << num(n.point.y()) << ","
+      << num(n.point.z()) << ",";
+    for (size_t q = 0; q < n.members.size(); ++q)
+      o << (q ? ";" : "") << cad.set.members[n.members[q].first].name << "@"
+        << num(n.members[q].second, 10);
+    o << "\n";
+  }
+  return o.str();
+}
+
 ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& options,
                              OutputDir& out) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -305,14 +326,17 @@ ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& optio
   }
   if (options.cutlist) {
     out.add("cutlist.csv", cutlistCsv(cad));
+    out.add("nodes.csv", nodesCsv(cad));
     s.files.push_back("cutlist.csv");
+    s.files.push_back("nodes.csv");
   }
   s.members = static_cast<int>(cad.set.members.size());
   s.ribs = static_cast<int>(cad.ribs.size());
   s.strips = static_cast<int>(cad.strips.size());
   s.nodes = static_cast<int>(cad.set.nodes.size());
   s.sheets = cad.layout.sheets;
-  for (const Strip& st : cad.strips) s.maxStraightnessError = std::max(s.maxStraightnessError, st.straightnessError);
+  for (const Strip& st : cad.strips)
+    s.maxStraightnessError = std::max(s.maxStraightnessError, st.straightnessError);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

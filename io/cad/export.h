@@ -45,19 +45,22 @@ CadExport buildExport(const lattice::Web& web, const ExportOptions& options);
 
 // Writers (paths: where OCCT should write; use OutputDir::stagePath).
 // web.step: AP214, assembly "web" with one assembly per family "L1".."L3" holding the members
-// "L1(12)", ribs "rib L1(12)" and strips "strip L1(12)", colours per family, plus "nodes"
-// (a compound of vertices); model units declared.
+// "L1(12)", ribs "rib L1(12)" and strips "strip L1(12)", colours per family; model units
+// declared. (Nodes go to nodes.csv: thousands of STEP points would dominate the file.)
 void writeWebStep(const CadExport& cad, const std::filesystem::path& path);
 // web.igs: the same shapes, names and colours (solids as IGES B-rep solids, MSBO).
 void writeWebIges(const CadExport& cad, const std::filesystem::path& path);
 // layout.step: an assembly "sheet N" per sheet with its outline and the placed profiles
 // (ribs as plates of the material thickness lying on z = 0, strips as faces).
 void writeLayoutStep(const CadExport& cad, const std::filesystem::path& path);
-// cutlist.csv: one row per member (see io/README.md).
+// cutlist.csv: one row per member: member, family, index, part, property, kind, closed,
+// length, developed_length, plane n and d (n·x = d), circle centre/axis/radius,
+// plane_deviation, max_kappa_g, rib_area, strip_straightness, nodes ("id@station;...").
 std::string cutlistCsv(const CadExport& cad);
+// nodes.csv: node, vertex, x, y, z, members ("L1(3)@station;...").
+std::string nodesCsv(const CadExport& cad);
 
 // Builds and stages the files `options` asks for into `out` (no commit).
-ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& options,
-                             OutputDir& out);
+ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& options, OutputDir& out);
 
 }  // namespace hexweb::io::cad

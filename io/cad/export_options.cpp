@@ -51,8 +51,8 @@ TriHexOptions readTriHex(const JsonNode& node) {
     o->requireArray(3, "an array of 3 offsets, one per family");
     if (o->size() != 3) o->failValue("an array of 3 offsets, one per family");
     for (int r = 0; r < 3; ++r)
-      t.offsets[r] = (*o)[r].toInt(0, t.every - 1,
-                                   "an offset in [0, " + std::to_string(t.every - 1) + "]");
+      t.offsets[r] =
+          (*o)[r].toInt(0, t.every - 1, "an offset in [0, " + std::to_string(t.every - 1) + "]");
   }
   return t;
 }
@@ -81,8 +81,7 @@ ExportOptions parseExportOptions(const nlohmann::json& exportBlock,
                                  const std::string& fileForMessages) {
   const JsonNode ex(exportBlock, fileForMessages, "export");
   if (!exportBlock.is_object()) ex.failValue("an object");
-  ex.requireObject(
-      {"step", "iges", "layout", "cutlist", "profiles", "strips", "sheet", "trihex"});
+  ex.requireObject({"step", "iges", "layout", "cutlist", "profiles", "strips", "sheet", "trihex"});
   ExportOptions o;
   o.file = fileForMessages;
   if (const auto v = ex.find("step")) o.step = v->toBool();
@@ -114,8 +113,7 @@ ExportOptions parseExportOptions(const nlohmann::json& exportBlock,
     if (!(th->json().is_boolean() && !th->json().get<bool>())) o.trihex = readTriHex(*th);
   }
   if (o.layout && !o.profiles && !o.strips)
-    ex.fail("\"profiles\" or \"strips\" with \"layout\": true (nothing to lay out)",
-            "neither");
+    ex.fail("\"profiles\" or \"strips\" with \"layout\": true (nothing to lay out)", "neither");
   return o;
 }
 

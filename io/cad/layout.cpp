@@ -2,11 +2,10 @@
 
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepTools_WireExplorer.hxx>
+#include <Eigen/Eigenvalues>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Wire.hxx>
-
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -84,7 +83,8 @@ Layout packLayout(const std::vector<LayoutItem>& items, const SheetOptions& shee
         const Eigen::Vector2d d(q[0] - mean.x(), q[1] - mean.y());
         C += d * d.transpose();
       }
-    const Eigen::Vector2d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvectors().col(1);
+    const Eigen::Vector2d axis =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvectors().col(1);
     gp_Trsf rot;
     rot.SetRotation(gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), -std::atan2(axis.y(), axis.x()));
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
@@ -178,9 +178,8 @@ Layout packLayout(const std::vector<LayoutItem>& items, const SheetOptions& shee
 
 std::string layoutSvg(const std::vector<LayoutItem>& items, const Layout& layout,
                       const std::string& units) {
-  const double totalH = layout.sheets > 0
-                            ? (layout.sheets - 1) * layout.sheetPitch + layout.sheetHeight
-                            : 0.0;
+  const double totalH =
+      layout.sheets > 0 ? (layout.sheets - 1) * layout.sheetPitch + layout.sheetHeight : 0.0;
   const double W = layout.sheetWidth;
   const double mm = unitInMm(units);
   const auto Y = [&](double y) { return fmt(totalH - y); };

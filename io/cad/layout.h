@@ -3,9 +3,8 @@
 #pragma once
 
 #include <TopoDS_Face.hxx>
-#include <gp_Trsf.hxx>
-
 #include <array>
+#include <gp_Trsf.hxx>
 #include <string>
 #include <vector>
 
@@ -18,6 +17,7 @@ struct LayoutItem {
   std::string name;        // label, "rib L1(3)"
   TopoDS_Face flat;        // in the XY plane
   double thickness = 0.0;  // > 0: a plate of this thickness (ribs); 0: a sheet face (strips)
+  int rib = -1;            // index of the rib (its solid is placed), -1 for a strip
 };
 
 struct Placement {

@@ -1,22 +1,23 @@
 #include "io/cad/members.h"
 
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
 #include <GCPnts_AbscissaPoint.hxx>
 #include <Geom2dAPI_Interpolate.hxx>
 #include <Geom2d_BSplineCurve.hxx>
 #include <Geom2d_Circle.hxx>
-#include <Geom_BSplineCurve.hxx>
 #include <Geom2d_TrimmedCurve.hxx>
 #include <GeomAPI.hxx>
 #include <GeomAPI_Interpolate.hxx>
 #include <GeomAdaptor_Curve.hxx>
+#include <Geom_BSplineCurve.hxx>
 #include <TColStd_HArray1OfReal.hxx>
 #include <TColgp_HArray1OfPnt.hxx>
 #include <TColgp_HArray1OfPnt2d.hxx>
-#include <gp_Pln.hxx>
-
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <gp_Pln.hxx>
 
 #include "io/job.h"
 #include "kernel/analysis/quality.h"
@@ -54,7 +55,8 @@ lattice::Plane fitPlane(const std::vector<Eigen::Vector3d>& pts) {
 
 // A unit vector perpendicular to n.
 Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& n) {
-  const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d a =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return n.cross(a).normalized();
 }
 
@@ -92,8 +94,8 @@ void buildPlanarSpline(Member& m, const std::vector<Eigen::Vector3d>& pts,
     q.push_back(toPlane(ax, p));
     m.planeDeviation = std::max(m.planeDeviation, std::abs(plane.n.dot(p) - plane.d));
   }
-  const std::vector<double> t = chordParams(
-      q, m.closed, [](const gp_Pnt2d& a, const gp_Pnt2d& b) { return a.Distance(b); });
+  const std::vector<double> t =
+      chordParams(q, m.closed, [](const gp_Pnt2d& a, const gp_Pnt2d& b) { return a.Distance(b); });
   Handle(TColgp_HArray1OfPnt2d) P = new TColgp_HArray1OfPnt2d(1, static_cast<int>(q.size()));
   for (size_t k = 0; k < q.size(); ++k) P->SetValue(static_cast<int>(k) + 1, q[k]);
   Handle(TColStd_HArray1OfReal) T = new TColStd_HArray1OfReal(1, static_cast<int>(t.size()));
@@ -154,7 +156,8 @@ void buildArc(Member& m, const std::vector<Eigen::Vector3d>& pts, const lattice:
 
 void buildSpline(Member& m, const std::vector<Eigen::Vector3d>& pts) {
   const std::vector<double> t = chordParams(
-      pts, m.closed, [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm(); });
+      pts, m.closed,
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm(); });
   Handle(TColgp_HArray1OfPnt) P = new TColgp_HArray1OfPnt(1, static_cast<int>(pts.size()));
   for (size_t k = 0; k < pts.size(); ++k) P->SetValue(static_cast<int>(k) + 1, toPnt(pts[k]));
   Handle(TColStd_HArray1OfReal) T = new TColStd_HArray1OfReal(1, static_cast<int>(t.size()));
@@ -165,6 +168,60 @@ void buildSpline(Member& m, const std::vector<Eigen::Vector3d>& pts) {
   m.kind = MemberKind::Spline;
   m.curve = interp.Curve();
   m.params.assign(t.begin(), t.begin() + static_cast<long>(pts.size()));
+}
+
+Member buildMember(const lattice::Web& web, int r, size_t k) {
+  const lattice::Lattice& L = web.lattice;
+  const auto& polys = L.polylines(r);
+  const lattice::Polyline& pl = polys[k];
+  Member m;
+  m.name = memberName(pl);
+  m.family = r;
+  m.index = pl.index;
+  m.part = pl.part;
+  m.closed = pl.closed;
+  m.vertices = pl.vertices;
+  if (m.closed && m.vertices.size() > 1 && m.vertices.front() == m.vertices.back())
+    m.vertices.pop_back();
+  const lattice::PolylineInfo* info = k < web.info[r - 1].size() ? &web.info[r - 1][k] : nullptr;
+  if (info) m.properties = info->properties;
+  std::vector<Eigen::Vector3d> pts;
+  for (int v : m.vertices) pts.push_back(web.V.row(v).transpose());
+  if (m.closed && pts.size() < 3) m.closed = false;
+  if (info && info->circle && info->circle->radius > 0 && std::isfinite(info->circle->radius) &&
+      pts.size() >= 2) {
+    buildArc(m, pts, *info->circle);
+  } else if (info && info->plane) {
+    buildPlanarSpline(m, pts, *info->plane);
+  } else if (has(m.properties, "planar") || has(m.properties, "horizontal") ||
+             has(m.properties, "vertical") || has(m.properties, "circular")) {
+    lattice::Plane p = fitPlane(pts);
+    if (has(m.properties, "horizontal")) {
+      p.n = Eigen::Vector3d::UnitZ();
+      p.d = 0;
+      for (const auto& q : pts) p.d += q.z() / static_cast<double>(pts.size());
+    }
+    if (pts.size() >= 3)
+      buildPlanarSpline(m, pts, p);
+    else
+      buildSpline(m, pts);
+  } else {
+    buildSpline(m, pts);
+  }
+  // Stations: arc length of consecutive spans (monotone by construction).
+  GeomAdaptor_Curve ad(m.curve);
+  m.stations.assign(m.params.size(), 0.0);
+  for (size_t q = 1; q < m.params.size(); ++q)
+    m.stations[q] =
+        m.stations[q - 1] + GCPnts_AbscissaPoint::Length(ad, m.params[q - 1], m.params[q]);
+  m.length = GCPnts_AbscissaPoint::Length(ad);
+  for (size_t q = 0; q < m.vertices.size(); ++q) {
+    const int v = m.vertices[q];
+    const bool end = !m.closed && (q == 0 || q + 1 == m.vertices.size());
+    if (!end && L.isInterior(v))
+      m.maxKappaG = std::max(m.maxKappaG, analysis::geodesicCurvature(L, web.V, v, r));
+  }
+  return m;
 }
 
 }  // namespace
@@ -191,66 +248,22 @@ Eigen::MatrixX3d vertexNormals(const lattice::Web& web) {
 MemberSet buildMembers(const lattice::Web& web, const ExportOptions& options) {
   const lattice::Lattice& L = web.lattice;
   MemberSet set;
-  if (L.numVertices() == 0) throw InputError(options.file + ": expected a web with vertices, got an empty one");
+  if (L.numVertices() == 0)
+    throw InputError(options.file + ": expected a web with vertices, got an empty one");
   set.bboxDiagonal = (web.V.colwise().maxCoeff() - web.V.colwise().minCoeff()).norm();
   set.normals = vertexNormals(web);
   int total = 0;
-  for (int r = 1; r <= 3; ++r) {
-    const auto& polys = L.polylines(r);
-    for (size_t k = 0; k < polys.size(); ++k) {
-      const lattice::Polyline& pl = polys[k];
+  std::vector<std::pair<int, size_t>> kept;  // (family, polyline index)
+  for (int r = 1; r <= 3; ++r)
+    for (size_t k = 0; k < L.polylines(r).size(); ++k) {
       ++total;
-      if (options.trihex && !options.trihex->keeps(r, pl.index)) continue;
-      Member m;
-      m.name = memberName(pl);
-      m.family = r;
-      m.index = pl.index;
-      m.part = pl.part;
-      m.closed = pl.closed;
-      m.vertices = pl.vertices;
-      if (m.closed && m.vertices.size() > 1 && m.vertices.front() == m.vertices.back())
-        m.vertices.pop_back();
-      const lattice::PolylineInfo* info =
-          k < web.info[r - 1].size() ? &web.info[r - 1][k] : nullptr;
-      if (info) m.properties = info->properties;
-      std::vector<Eigen::Vector3d> pts;
-      for (int v : m.vertices) pts.push_back(web.V.row(v).transpose());
-      if (m.closed && pts.size() < 3) m.closed = false;
-      if (info && info->circle && info->circle->radius > 0 && std::isfinite(info->circle->radius) &&
-          pts.size() >= 2) {
-        buildArc(m, pts, *info->circle);
-      } else if (info && info->plane) {
-        buildPlanarSpline(m, pts, *info->plane);
-      } else if (has(m.properties, "planar") || has(m.properties, "horizontal") ||
-                 has(m.properties, "vertical") || has(m.properties, "circular")) {
-        lattice::Plane p = fitPlane(pts);
-        if (has(m.properties, "horizontal")) {
-          p.n = Eigen::Vector3d::UnitZ();
-          p.d = 0;
-          for (const auto& q : pts) p.d += q.z() / static_cast<double>(pts.size());
-        }
-        if (pts.size() >= 3)
-          buildPlanarSpline(m, pts, p);
-        else
-          buildSpline(m, pts);
-      } else {
-        buildSpline(m, pts);
-      }
-      // Stations: arc length of consecutive spans (monotone by construction).
-      GeomAdaptor_Curve ad(m.curve);
-      m.stations.assign(m.params.size(), 0.0);
-      for (size_t q = 1; q < m.params.size(); ++q)
-        m.stations[q] = m.stations[q - 1] + GCPnts_AbscissaPoint::Length(ad, m.params[q - 1], m.params[q]);
-      m.length = GCPnts_AbscissaPoint::Length(ad);
-      for (size_t q = 0; q < m.vertices.size(); ++q) {
-        const int v = m.vertices[q];
-        const bool end = !m.closed && (q == 0 || q + 1 == m.vertices.size());
-        if (!end && L.isInterior(v))
-          m.maxKappaG = std::max(m.maxKappaG, analysis::geodesicCurvature(L, web.V, v, r));
-      }
-      set.members.push_back(std::move(m));
+      if (!options.trihex || options.trihex->keeps(r, L.polylines(r)[k].index))
+        kept.emplace_back(r, k);
     }
-  }
+  set.members.resize(kept.size());
+  tbb::parallel_for(size_t(0), kept.size(), [&](size_t q) {
+    set.members[q] = buildMember(web, kept[q].first, kept[q].second);
+  });
   if (set.members.empty())
     throw InputError(options.file +
                      ": export.trihex: expected a selection that keeps at least one polyline, "

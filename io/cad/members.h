@@ -3,11 +3,10 @@
 // arcs. Nodes are the vertices where kept members meet, with their arc-length stations.
 #pragma once
 
-#include <gp_Ax3.hxx>
+#include <Eigen/Core>
 #include <Geom2d_Curve.hxx>
 #include <Geom_Curve.hxx>
-
-#include <Eigen/Core>
+#include <gp_Ax3.hxx>
 #include <optional>
 #include <string>
 #include <utility>
@@ -30,21 +29,21 @@ struct Member {
   int index = 0;
   int part = 0;
   bool closed = false;
-  std::vector<int> vertices;        // web vertex ids in order
+  std::vector<int> vertices;  // web vertex ids in order
   std::vector<std::string> properties;
   MemberKind kind = MemberKind::Spline;
-  Handle(Geom_Curve) curve;         // exact 3D member curve
-  std::vector<double> params;       // curve parameter of each vertex
+  Handle(Geom_Curve) curve;    // exact 3D member curve
+  std::vector<double> params;  // curve parameter of each vertex
   // Planar and circular members: the plane (origin, normal = Direction(), in-plane axes) and
   // the member as a curve in its coordinates; `curve` is GeomAPI::To3d of `curve2d`.
   std::optional<gp_Ax3> plane;
   Handle(Geom2d_Curve) curve2d;
   std::optional<lattice::Circle> circle;  // Arc members
-  double planeDeviation = 0.0;  // max distance of the web vertices to the member's plane/circle
-  double length = 0.0;          // OCCT arc length of `curve`
-  std::vector<double> stations; // arc length at each vertex (monotone)
-  double maxKappaG = -1.0;      // max discrete κg at interior vertices (< 0: none)
-  std::vector<int> nodes;       // ids into MemberSet::nodes, in station order
+  double planeDeviation = 0.0;   // max distance of the web vertices to the member's plane/circle
+  double length = 0.0;           // OCCT arc length of `curve`
+  std::vector<double> stations;  // arc length at each vertex (monotone)
+  double maxKappaG = -1.0;       // max discrete κg at interior vertices (< 0: none)
+  std::vector<int> nodes;        // ids into MemberSet::nodes, in station order
   bool isPlanar() const { return plane.has_value(); }
 };
 

@@ -1,11 +1,14 @@
 #include "io/cad/profiles.h"
 
+#include <tbb/parallel_for.h>
+
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepGProp.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <Eigen/Eigenvalues>
 #include <GProp_GProps.hxx>
 #include <Geom2dAPI_Interpolate.hxx>
 #include <Geom2d_BSplineCurve.hxx>
@@ -25,13 +28,11 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Vertex.hxx>
 #include <TopoDS_Wire.hxx>
+#include <algorithm>
+#include <cmath>
 #include <gp.hxx>
 #include <gp_Circ2d.hxx>
 #include <gp_Pln.hxx>
-
-#include <Eigen/Eigenvalues>
-#include <algorithm>
-#include <cmath>
 #include <sstream>
 
 #include "io/job.h"
@@ -46,8 +47,8 @@ Handle(TColStd_HArray1OfReal) toArray(const std::vector<double>& v) {
   return a;
 }
 
-Handle(Geom2d_BSplineCurve) interpolate2d(const std::vector<gp_Pnt2d>& pts,
-                                          const std::vector<double>& t, bool periodic) {
+Handle(Geom2d_BSplineCurve)
+    interpolate2d(const std::vector<gp_Pnt2d>& pts, const std::vector<double>& t, bool periodic) {
   Handle(TColgp_HArray1OfPnt2d) P = new TColgp_HArray1OfPnt2d(1, static_cast<int>(pts.size()));
   for (size_t k = 0; k < pts.size(); ++k) P->SetValue(static_cast<int>(k) + 1, pts[k]);
   Geom2dAPI_Interpolate interp(P, toArray(t), periodic, 1e-14 * std::max(1.0, std::abs(t.back())));
@@ -56,8 +57,8 @@ Handle(Geom2d_BSplineCurve) interpolate2d(const std::vector<gp_Pnt2d>& pts,
   return interp.Curve();
 }
 
-Handle(Geom_BSplineCurve) interpolate3d(const std::vector<gp_Pnt>& pts,
-                                        const std::vector<double>& t, bool periodic) {
+Handle(Geom_BSplineCurve)
+    interpolate3d(const std::vector<gp_Pnt>& pts, const std::vector<double>& t, bool periodic) {
   Handle(TColgp_HArray1OfPnt) P = new TColgp_HArray1OfPnt(1, static_cast<int>(pts.size()));
   for (size_t k = 0; k < pts.size(); ++k) P->SetValue(static_cast<int>(k) + 1, pts[k]);
   GeomAPI_Interpolate interp(P, toArray(t), periodic, 1e-14 * std::max(1.0, std::abs(t.back())));
@@ -67,11 +68,11 @@ Handle(Geom_BSplineCurve) interpolate3d(const std::vector<gp_Pnt>& pts,
 }
 
 // A 2D curve in the XY plane as a 3D edge (poles keep z = 0 exactly).
-TopoDS_Edge flatEdge(const Handle(Geom2d_Curve)& c) {
+TopoDS_Edge flatEdge(const Handle(Geom2d_Curve) & c) {
   return BRepBuilderAPI_MakeEdge(GeomAPI::To3d(c, gp_Pln(gp::XOY()))).Edge();
 }
 
-gp_Vec2d leftNormal(const Handle(Geom2d_Curve)& c, double t, gp_Pnt2d& p, double& kappa) {
+gp_Vec2d leftNormal(const Handle(Geom2d_Curve) & c, double t, gp_Pnt2d& p, double& kappa) {
   gp_Vec2d d1, d2;
   c->D2(t, p, d1, d2);
   const double s = d1.Magnitude();
@@ -79,11 +80,17 @@ gp_Vec2d leftNormal(const Handle(Geom2d_Curve)& c, double t, gp_Pnt2d& p, double
   return gp_Vec2d(-d1.Y() / s, d1.X() / s);
 }
 
-// Closed planar face in XY bounded by `outer` (and `inner`, a hole), with the face's normal
-// along +Z (ShapeFix orients the wires).
-TopoDS_Face makeFlatFace(const TopoDS_Wire& outer, const TopoDS_Wire* inner) {
+// Planar face in XY bounded by `outer`, counterclockwise about +Z.
+TopoDS_Face makeFlatFace(const TopoDS_Wire& outer) {
   BRepBuilderAPI_MakeFace mf(gp_Pln(gp::XOY()), outer, true);
-  if (inner) mf.Add(*inner);
+  if (!mf.IsDone()) throw std::runtime_error("cannot make a profile face");
+  return mf.Face();
+}
+
+// Planar ring in XY between two closed wires of either orientation (ShapeFix orients them).
+TopoDS_Face makeFlatFace(const TopoDS_Wire& outer, const TopoDS_Wire& inner) {
+  BRepBuilderAPI_MakeFace mf(gp_Pln(gp::XOY()), outer, true);
+  mf.Add(inner);
   if (!mf.IsDone()) throw std::runtime_error("cannot make a profile face");
   ShapeFix_Face fix(mf.Face());
   fix.FixOrientation();
@@ -117,10 +124,9 @@ Rib buildRib(const MemberSet& set, int mi, const ProfileOptions& opt, const std:
   std::vector<gp_Pnt2d> verts2d;
   for (size_t k = 0; k < m.vertices.size(); ++k) {
     const Eigen::Vector3d w = -set.normals.row(m.vertices[k]).transpose();
-    const gp_Vec2d w2(w.dot(Eigen::Vector3d(ax.XDirection().X(), ax.XDirection().Y(),
-                                            ax.XDirection().Z())),
-                      w.dot(Eigen::Vector3d(ax.YDirection().X(), ax.YDirection().Y(),
-                                            ax.YDirection().Z())));
+    const gp_Vec2d w2(
+        w.dot(Eigen::Vector3d(ax.XDirection().X(), ax.XDirection().Y(), ax.XDirection().Z())),
+        w.dot(Eigen::Vector3d(ax.YDirection().X(), ax.YDirection().Y(), ax.YDirection().Z())));
     gp_Pnt2d p;
     double kappa;
     vote += leftNormal(c, m.params[k], p, kappa).Dot(w2);
@@ -133,9 +139,10 @@ Rib buildRib(const MemberSet& set, int mi, const ProfileOptions& opt, const std:
   rib.side = vote >= 0 ? 1 : -1;
   const double off = rib.side * opt.depth;
   const auto depthError = [&](double radius) {
-    throw InputError(file + ": export.profiles.depth: expected less than 0.9 x the radius of "
-                            "curvature toward the inside of " + m.name + " (" + fmt(radius) +
-                     "), got " + fmt(opt.depth));
+    throw InputError(file +
+                     ": export.profiles.depth: expected less than 0.9 x the radius of "
+                     "curvature toward the inside of " +
+                     m.name + " (" + fmt(radius) + "), got " + fmt(opt.depth));
   };
 
   Handle(Geom2d_Curve) inner;
@@ -148,11 +155,12 @@ Rib buildRib(const MemberSet& set, int mi, const ProfileOptions& opt, const std:
     if (off > 0 && opt.depth >= 0.9 * circ->Radius()) depthError(circ->Radius());
     Handle(Geom2d_Circle) ic = new Geom2d_Circle(circ->Circ2d().Axis(), r);
     inner = m.closed ? Handle(Geom2d_Curve)(ic)
-                     : Handle(Geom2d_Curve)(new Geom2d_TrimmedCurve(ic, c->FirstParameter(),
-                                                                    c->LastParameter()));
+                     : Handle(Geom2d_Curve)(
+                           new Geom2d_TrimmedCurve(ic, c->FirstParameter(), c->LastParameter()));
   } else {
-    // Offset points at the vertices and between them, interpolated at the same parameters.
-    const int sub = 2;
+    // Offset points at the vertices, interpolated at the same parameters (the curvature check
+    // below also looks between them).
+    const int sub = 1;
     std::vector<double> t;
     const size_t n = m.params.size();
     const size_t spans = m.closed ? n : n - 1;
@@ -189,7 +197,7 @@ Rib buildRib(const MemberSet& set, int mi, const ProfileOptions& opt, const std:
     const TopoDS_Wire w2 = BRepBuilderAPI_MakeWire(flatEdge(inner)).Wire();
     // The curve encloses the offset when the offset lies on the side the curve turns to.
     const bool curveOuter = (signedArea(verts2d) > 0) == (rib.side > 0);
-    flat = curveOuter ? makeFlatFace(w1, &w2) : makeFlatFace(w2, &w1);
+    flat = curveOuter ? makeFlatFace(w1, w2) : makeFlatFace(w2, w1);
   } else {
     const TopoDS_Edge e0 = flatEdge(c);
     const TopoDS_Edge e2 = flatEdge(inner);
@@ -205,7 +213,8 @@ Rib buildRib(const MemberSet& set, int mi, const ProfileOptions& opt, const std:
     mw.Add(TopoDS::Edge(e2.Reversed()));
     mw.Add(e3);
     if (!mw.IsDone()) throw std::runtime_error("cannot close the rib outline of " + m.name);
-    flat = makeFlatFace(mw.Wire(), nullptr);
+    // Counterclockwise when the offset lies on the left of the curve.
+    flat = makeFlatFace(rib.side > 0 ? mw.Wire() : TopoDS::Wire(mw.Wire().Reversed()));
   }
   rib.flat = flat;
   gp_Trsf place;
@@ -225,8 +234,8 @@ Rib buildRib(const MemberSet& set, int mi, const ProfileOptions& opt, const std:
 }
 
 // Places c at distance ra from a and rb from b, on the side given by sign (+1: left of a->b).
-Eigen::Vector2d placePoint(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double ra,
-                           double rb, double sign) {
+Eigen::Vector2d placePoint(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double ra, double rb,
+                           double sign) {
   const Eigen::Vector2d ab = b - a;
   const double d = ab.norm();
   const Eigen::Vector2d e = ab / d;
@@ -307,7 +316,8 @@ Strip buildStrip(const MemberSet& set, int mi, const StripOptions& opt) {
   dir.normalize();
   for (const auto& p : mid) {
     const Eigen::Vector2d d = p - o;
-    s.straightnessError = std::max(s.straightnessError, std::abs(d.x() * dir.y() - d.y() * dir.x()));
+    s.straightnessError =
+        std::max(s.straightnessError, std::abs(d.x() * dir.y() - d.y() * dir.x()));
   }
   // The developed face, always open (cut at the seam of a closed member).
   std::vector<gp_Pnt2d> pb, pt;
@@ -326,7 +336,7 @@ Strip buildStrip(const MemberSet& set, int mi, const StripOptions& opt) {
   mw.Add(TopoDS::Edge(et.Reversed()));
   mw.Add(BRepBuilderAPI_MakeEdge(t0, b0).Edge());
   if (!mw.IsDone()) throw std::runtime_error("cannot close the developed strip of " + m.name);
-  s.developed = makeFlatFace(mw.Wire(), nullptr);
+  s.developed = makeFlatFace(mw.Wire());  // bottom along +X, top above it: counterclockwise
   return s;
 }
 
@@ -334,22 +344,26 @@ Strip buildStrip(const MemberSet& set, int mi, const StripOptions& opt) {
 
 std::vector<Rib> buildRibs(const MemberSet& set, const ProfileOptions& options,
                            const std::string& file) {
-  std::vector<Rib> ribs;
+  std::vector<int> planar;
   for (size_t m = 0; m < set.members.size(); ++m)
-    if (set.members[m].isPlanar())
-      ribs.push_back(buildRib(set, static_cast<int>(m), options, file));
+    if (set.members[m].isPlanar()) planar.push_back(static_cast<int>(m));
+  std::vector<Rib> ribs(planar.size());
+  tbb::parallel_for(size_t(0), planar.size(),
+                    [&](size_t k) { ribs[k] = buildRib(set, planar[k], options, file); });
   return ribs;
 }
 
 std::vector<Strip> buildStrips(const MemberSet& set, const StripOptions& options) {
-  std::vector<Strip> strips;
+  std::vector<int> geodesic;
   for (size_t m = 0; m < set.members.size(); ++m) {
     const Member& mb = set.members[m];
-    if (mb.isPlanar()) continue;
-    if (std::find(mb.properties.begin(), mb.properties.end(), "geodesic") == mb.properties.end())
-      continue;
-    strips.push_back(buildStrip(set, static_cast<int>(m), options));
+    if (!mb.isPlanar() &&
+        std::find(mb.properties.begin(), mb.properties.end(), "geodesic") != mb.properties.end())
+      geodesic.push_back(static_cast<int>(m));
   }
+  std::vector<Strip> strips(geodesic.size());
+  tbb::parallel_for(size_t(0), geodesic.size(),
+                    [&](size_t k) { strips[k] = buildStrip(set, geodesic[k], options); });
   return strips;
 }
 

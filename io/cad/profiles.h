@@ -5,7 +5,6 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <gp_Ax3.hxx>
-
 #include <string>
 #include <vector>
 
@@ -18,12 +17,12 @@ namespace hexweb::io::cad {
 // toward the inside of the surface (the web's vertex normals projected into the plane pick
 // the side), ends trimmed square; and the plate of the material thickness centred on it.
 struct Rib {
-  int member = -1;   // index into MemberSet::members
-  std::string name;  // "rib L1(12)"
-  gp_Ax3 plane;      // the member's plane (Location, Direction = normal, XDirection)
-  TopoDS_Face face;  // profile in space, on `plane`
+  int member = -1;     // index into MemberSet::members
+  std::string name;    // "rib L1(12)"
+  gp_Ax3 plane;        // the member's plane (Location, Direction = normal, XDirection)
+  TopoDS_Face face;    // profile in space, on `plane`
   TopoDS_Shape solid;  // thickness centred on `plane` (a TopoDS_Solid)
-  TopoDS_Face flat;  // the same profile in plane coordinates, in the XY plane
+  TopoDS_Face flat;    // the same profile in plane coordinates, in the XY plane
   double area = 0.0;
   int side = 1;  // +1: the offset lies on the left of the member in plane coordinates
 };
@@ -33,9 +32,9 @@ struct Rib {
 // member is a geodesic (paper Fig. 1: a straight strip bent about its weak axis).
 struct Strip {
   int member = -1;
-  std::string name;      // "strip L2(5)"
-  TopoDS_Face face;      // in space
-  TopoDS_Face developed; // unrolled into the XY plane, member along +X from the origin
+  std::string name;       // "strip L2(5)"
+  TopoDS_Face face;       // in space
+  TopoDS_Face developed;  // unrolled into the XY plane, member along +X from the origin
   // Max distance of the developed centre line from a straight line (the chord; for a closed
   // member the least-squares line) — the straightness error.
   double straightnessError = 0.0;

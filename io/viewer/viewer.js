@@ -18,8 +18,11 @@ if (still) document.body.classList.add('still');
 const $ = (id) => document.getElementById(id);
 
 // ---- geometry, centred on the web's bounding box (float32 precision for large coordinates)
-const V = D.vertices;
+// Coordinates come as integers in units of D.scale, distances in units of D.distanceScale.
+const decode = (a, scale) => Float64Array.from(a, (x) => x * scale);
+const V = decode(D.vertices, D.scale);
 const nv = V.length / 3;
+const vertexDistance = D.vertexDistance && decode(D.vertexDistance, D.distanceScale);
 const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
 for (let v = 0; v < nv; ++v)
   for (let c = 0; c < 3; ++c) {
@@ -46,9 +49,28 @@ function cmap(t) {
 const hex = (c) => '#' + c.map((x) => Math.round(Math.min(1, Math.max(0, x)) * 255)
   .toString(16).padStart(2, '0')).join('');
 const GRAY = [0.74, 0.74, 0.74];
+// Vertex colors are linear in three.js; the color codes are sRGB, as on screen.
+const linear = (c) => c.map((x) => (x <= 0.04045 ? x / 12.92 : Math.pow((x + 0.055) / 1.055, 2.4)));
 
 // ---- renderer, camera, lights
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+// On a software renderer (headless, no GPU) multisampling and fat lines cost seconds per frame:
+// there the page draws GL lines without MSAA, except for stills.
+function softwareRenderer() {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2');
+    if (!gl) return false;
+    const ext = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    const lose = gl.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();
+    return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+  } catch (e) {
+    return false;
+  }
+}
+const software = softwareRenderer();
+const renderer = new THREE.WebGLRenderer({ antialias: !software || !!still,
+  preserveDrawingBuffer: true });
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 renderer.setSize(window.innerWidth, window.innerHeight);
 renderer.setClearColor(0xf4f4f2, 1);
@@ -74,16 +96,37 @@ function setView(name) {
   controls.update();
 }
 
-function lineObject(positions, colors, width, renderOrder) {
-  const g = new LineSegmentsGeometry();
-  g.setPositions(positions);
-  if (colors) g.setColors(colors);
-  const m = new LineMaterial({ vertexColors: !!colors, linewidth: width, worldUnits: false });
-  m.resolution.set(window.innerWidth, window.innerHeight);
-  const o = new LineSegments2(g, m);
+// Segments as fat lines (LineSegments2, `width` pixels) or, for width <= 1, as GL lines: on a
+// software renderer fat lines cost ~1 s per frame for a 13k-vertex web, GL lines ~0.1 s.
+function lineObject(positions, colors, width, renderOrder, color) {
+  let o;
+  if (width > 1) {
+    const g = new LineSegmentsGeometry();
+    g.setPositions(positions);
+    if (colors) g.setColors(colors);
+    const m = new LineMaterial({ vertexColors: !!colors, linewidth: width, worldUnits: false,
+      color: colors ? 0xffffff : color });
+    m.resolution.set(window.innerWidth, window.innerHeight);
+    o = new LineSegments2(g, m);
+  } else {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(positions), 3));
+    if (colors) g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+    o = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: !!colors,
+      color: colors ? 0xffffff : color }));
+  }
+  // Drawn with the translucent surface, after it (renderOrder): the web stays on top of its
+  // reference instead of being tinted where the chords dip below it.
+  o.material.transparent = true;
   o.renderOrder = renderOrder || 0;
   return o;
 }
+function setLineColors(o, colors) {
+  if (o.isLineSegments2) o.geometry.setColors(colors);
+  else o.geometry.attributes.color.needsUpdate = true;  // shares `colors`
+}
+// Segment index of a ray hit on a lineObject.
+const hitSegment = (hit) => (hit.object.isLineSegments2 ? hit.faceIndex : Math.floor(hit.index / 2));
 
 // ---- the web: one object per family, segment -> polyline kept for colors and picking
 const polylines = D.polylines;
@@ -103,36 +146,45 @@ const families = [1, 2, 3].map((f) => {
   const positions = new Float32Array(segs.length * 3);
   segs.forEach((v, s) => positions.set(pos(v), 3 * s));
   const colors = new Float32Array(segs.length * 3);
-  const object = segs.length ? lineObject(positions, colors, 2.5, 1) : null;
-  if (object) { object.userData.family = f; scene.add(object); }
-  return { family: f, ids, segs, segPolyline, colors, object, visible: segs.length > 0 };
+  return { family: f, ids, segs, segPolyline, positions, colors, object: null,
+    visible: segs.length > 0 };
 });
+function buildFamilyObjects() {
+  for (const fam of families) {
+    if (fam.object) { scene.remove(fam.object); fam.object.geometry.dispose(); fam.object = null; }
+    if (!fam.segs.length) continue;
+    fam.object = lineObject(fam.positions, fam.colors, lineWidth(), 1);
+    fam.object.userData.family = fam.family;
+    fam.object.visible = fam.visible;
+    scene.add(fam.object);
+  }
+}
 
 // ---- reference surface, boundary curve
 let surface = null;
 if (D.surface && D.surface.triangles.length) {
-  const sv = D.surface.vertices, p = new Float32Array(sv.length);
+  const sv = decode(D.surface.vertices, D.scale), p = new Float32Array(sv.length);
   for (let k = 0; k < sv.length; ++k) p[k] = sv[k] - center[k % 3];
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(p, 3));
   g.setIndex(D.surface.triangles);
   g.computeVertexNormals();
   surface = new THREE.Mesh(g, new THREE.MeshLambertMaterial({
-    color: 0xaab8c8, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
-  surface.renderOrder = 3;
+    color: 0xaab8c8, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false,
+    polygonOffset: true, polygonOffsetFactor: 2, polygonOffsetUnits: 2 }));
+  surface.renderOrder = -1;  // before the web
   scene.add(surface);
 }
 let boundary = null;
 if (D.boundary && D.boundary.points.length > 1) {
-  const b = D.boundary.points, n = b.length / 3, segs = [];
+  const b = decode(D.boundary.points, D.scale), n = b.length / 3, segs = [];
   const m = D.boundary.closed ? n : n - 1;
   for (let s = 0; s < m; ++s) {
     const a = s, c = (s + 1) % n;
     segs.push(b[3 * a] - center[0], b[3 * a + 1] - center[1], b[3 * a + 2] - center[2],
       b[3 * c] - center[0], b[3 * c + 1] - center[1], b[3 * c + 2] - center[2]);
   }
-  boundary = lineObject(segs, null, 3, 2);
-  boundary.material.color.set(0x7b2d8e);
+  boundary = lineObject(segs, null, 3, 2, 0x7b2d8e);
   scene.add(boundary);
 }
 
@@ -173,8 +225,7 @@ function updateFits() {
   for (const fam of families)
     if (fam.visible) for (const k of fam.ids) { const c = fitCurve(polylines[k]); if (c) curves.push(c); }
   if (!curves.length) return;
-  fitsObject = lineObject(curveSegments(curves), null, lineWidth() * 0.5, 4);
-  fitsObject.material.color.set(0xfdfdf5);
+  fitsObject = lineObject(curveSegments(curves), null, lineWidth() * 0.5, 4, 0xfdfdf5);
   scene.add(fitsObject);
 }
 
@@ -217,20 +268,20 @@ function recolor() {
     if (v == null || !counts(pl)) return GRAY;
     return cmap(max > 0 ? v / max : 0);
   };
-  const perVertex = mode === 'distance' && D.vertexDistance;
+  const perVertex = mode === 'distance' && vertexDistance;
   sceneState.polylines = [];
   for (const fam of families) {
     if (!fam.object) continue;
     fam.segPolyline.forEach((k, s) => {
       let a = colorOf(k), b = a;
       if (perVertex && a !== GRAY && max > 0) {
-        a = cmap(D.vertexDistance[fam.segs[2 * s]] / max);
-        b = cmap(D.vertexDistance[fam.segs[2 * s + 1]] / max);
+        a = cmap(vertexDistance[fam.segs[2 * s]] / max);
+        b = cmap(vertexDistance[fam.segs[2 * s + 1]] / max);
       }
-      fam.colors.set(a, 6 * s);
-      fam.colors.set(b, 6 * s + 3);
+      fam.colors.set(linear(a), 6 * s);
+      fam.colors.set(linear(b), 6 * s + 3);
     });
-    fam.object.geometry.setColors(fam.colors);
+    setLineColors(fam.object, fam.colors);
     for (const k of fam.ids) {
       const pl = polylines[k];
       sceneState.polylines.push({ family: pl.family, index: pl.index, part: pl.part,
@@ -261,7 +312,7 @@ function drawLegend(fig, max) {
   }
   const grad = stops.map((c, k) => `${hex(c)} ${(100 * k) / (stops.length - 1)}%`).join(',');
   const unitText = fig.unit ? ` ${fig.unit}` : '';
-  el.innerHTML = `<b>${fig.label}</b>${fig.perVertex && D.vertexDistance ? ' (per vertex)' : ''}
+  el.innerHTML = `<b>${fig.label}</b>${fig.perVertex && vertexDistance ? ' (per vertex)' : ''}
     <div class="bar" style="background:linear-gradient(to right,${grad})"></div>
     <div class="ticks"><span>0</span><span>${fmt(max / 2)}</span><span>${fmt(max)}${unitText}</span></div>
     <div class="rel">relative (bbox diagonal 1): 0 … ${fmt(max * fig.scale)}</div>`;
@@ -278,13 +329,11 @@ function selectPolyline(k) {
   const pl = polylines[k];
   const pts = pl.vertices.map(pos);
   if (pl.closed) pts.push(pts[0]);
-  const hl = lineObject(curveSegments([pts]), null, lineWidth() + 3, 0);
-  hl.material.color.set(0x111111);
+  const hl = lineObject(curveSegments([pts]), null, lineWidth() + 3, 0, 0x111111);
   selectionObjects.push(hl);
   const fit = fitCurve(pl);
   if (fit) {
-    const fl = lineObject(curveSegments([fit]), null, Math.max(1, lineWidth() * 0.6), 5);
-    fl.material.color.set(0xffffff);
+    const fl = lineObject(curveSegments([fit]), null, Math.max(1.5, lineWidth() * 0.6), 5, 0xffffff);
     selectionObjects.push(fl);
   }
   if (pl.plane) {
@@ -317,8 +366,7 @@ function selectPolyline(k) {
       const t = (2 * Math.PI * s) / 128;
       ring.push(add(o, add(mul(u, r * Math.cos(t)), mul(w, r * Math.sin(t)))));
     }
-    const cl = lineObject(curveSegments([ring]), null, 1.5, 5);
-    cl.material.color.set(0xffcc55);
+    const cl = lineObject(curveSegments([ring]), null, 1.5, 5, 0xffcc55);
     selectionObjects.push(cl);
   }
   for (const o of selectionObjects) scene.add(o);
@@ -334,6 +382,7 @@ function selectPolyline(k) {
   render();
 }
 const raycaster = new THREE.Raycaster();
+raycaster.params.Line.threshold = 0.002 * diag;
 let down = null;
 renderer.domElement.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
 renderer.domElement.addEventListener('pointerup', (e) => {
@@ -345,14 +394,14 @@ renderer.domElement.addEventListener('pointerup', (e) => {
   const hit = raycaster.intersectObjects(objs, false)[0];
   if (!hit) return;
   const fam = families[hit.object.userData.family - 1];
-  selectPolyline(fam.segPolyline[hit.faceIndex]);
+  selectPolyline(fam.segPolyline[hitSegment(hit)]);
 });
 
 // ---- panels
 $('summary').textContent = `${D.quality.numVertices} vertices, ${D.quality.numTriangles} triangles,
   ${polylines.length} polylines; bbox diagonal ${fmt(D.quality.bboxDiagonal)} ${D.units}`;
 $('families').innerHTML = families.map((f) => `<label><input type="checkbox" data-family="${f.family}"
-  ${f.object ? 'checked' : 'disabled'}> <span class="swatch" style="background:${hex(D.familyColors[f.family - 1])}">
+  ${f.segs.length ? 'checked' : 'disabled'}> <span class="swatch" style="background:${hex(D.familyColors[f.family - 1])}">
   </span> L${f.family}</label>`).join('');
 for (const box of document.querySelectorAll('#families input'))
   box.addEventListener('change', () => {
@@ -377,15 +426,18 @@ $('showFits').addEventListener('change', () => { updateFits(); render(); });
 $('showSurface').disabled = !surface;
 $('showBoundary').disabled = !boundary;
 $('lineWidth').addEventListener('input', () => {
-  for (const f of families) if (f.object) f.object.material.linewidth = lineWidth();
-  if (fitsObject) fitsObject.material.linewidth = lineWidth() * 0.5;
-  render();
+  const fat = families.some((f) => f.object && f.object.isLineSegments2);
+  if (fat !== lineWidth() > 1) buildFamilyObjects();
+  for (const f of families) if (f.object && f.object.isLineSegments2) f.object.material.linewidth = lineWidth();
+  updateFits();
+  recolor();
 });
 for (const b of document.querySelectorAll('[data-view]'))
   b.addEventListener('click', () => setView(b.dataset.view));
 if (params.get('fits') === '1') $('showFits').checked = true;
-if (params.get('width')) $('lineWidth').value = params.get('width');
-for (const f of families) if (f.object) f.object.material.linewidth = lineWidth();
+$('lineWidth').value = params.get('width') || (software && !still ? '1' : '2.5');
+sceneState.softwareRenderer = software;
+buildFamilyObjects();
 
 function render() {
   renderer.render(scene, camera);
@@ -403,7 +455,13 @@ const tBuilt = performance.now();
 setView(still || 'iso');
 updateFits();
 recolor();
-sceneState.loadMs = performance.now();
-// Milliseconds since navigation: module start, data parsed, scene built, first frame drawn.
-sceneState.timings = { start: tStart, parsed: tParsed, built: tBuilt, drawn: sceneState.loadMs };
-sceneState.ready = true;
+const tDrawn = performance.now();
+// Ready once the first frame has been presented (two animation frames later).
+requestAnimationFrame(() => requestAnimationFrame(() => {
+  sceneState.loadMs = performance.now();
+  // Milliseconds since navigation: module start, data parsed, scene built, first frame
+  // submitted, first frame presented.
+  sceneState.timings = { start: tStart, parsed: tParsed, built: tBuilt, drawn: tDrawn,
+    presented: sceneState.loadMs };
+  sceneState.ready = true;
+}));

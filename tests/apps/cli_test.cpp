@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -350,3 +351,93 @@ INSTANTIATE_TEST_SUITE_P(Bundled, NewSurfaces,
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return s;
                          });
+
+// Paper Example 5 style: a web through a closed boundary curve only (no surface), started in the
+// curve's best-fit plane, with planar families, fairing and the boundary term in both variants.
+TEST(Cli, WebThroughBoundaryCurveBothVariants) {
+  TempDir d;
+  json curve;
+  curve["closed"] = true;
+  const int n = 400;
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * M_PI * k / n;
+    pts.emplace_back(10 * std::cos(a), 7 * std::sin(a), 1.5 * std::cos(2 * a));
+    curve["points"].push_back({pts.back().x(), pts.back().y(), pts.back().z()});
+  }
+  write(d / "boundary.json", curve.dump());
+  for (const char* mode : {"closest", "tangent"}) {
+    const std::string job = R"({ "format": "hexweb-job/1", "name": "ex5",
+      "reference": { "boundary": "boundary.json" },
+      "lattice": { "domain": "footprint", "vertices": 700 },
+      "init": { "method": "pca-plane" },
+      "properties": [ { "family": 1, "property": "planar", "weight": 1 },
+                      { "family": 2, "property": "planar", "weight": 1 } ],
+      "fairing": [ { "family": [1, 2, 3], "order": 2, "weight": 1 } ],
+      "boundary": { "mode": ")" + std::string(mode) + R"(", "weight": 10 } })";
+    write(d / "job.json", job);
+    const fs::path out = d / (std::string("out_") + mode);
+    const Result r = runHexweb("run " + (d / "job.json").string() + " -o " + out.string() +
+                               " --quiet");
+    ASSERT_EQ(r.code, 0) << mode << ": " << r.err;
+    const json q = readJson(out / "quality.json");
+    const json web = readJson(out / "web.json");
+    const Recomputed rc = recompute(web);
+    // Independent boundary figure: curve points to the web's boundary edges (edges of one
+    // triangle only), brute force.
+    std::map<std::pair<int, int>, int> edgeCount;
+    for (const auto& t : web["triangles"])
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        edgeCount[std::minmax(a, b)] += 1;
+      }
+    std::vector<Eigen::Vector3d> dense;
+    for (int k = 0; k < n; ++k)
+      for (int s = 0; s < 64; ++s)
+        dense.push_back(pts[k] + (pts[(k + 1) % n] - pts[k]) * (s / 64.0));
+    double worst = 0;
+    for (const auto& p : dense) {
+      double best = 1e300;
+      for (const auto& [e, c] : edgeCount) {
+        if (c != 1) continue;
+        const Eigen::Vector3d a = rc.V[e.first], b = rc.V[e.second], ab = b - a;
+        const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (a + t * ab - p).norm());
+      }
+      worst = std::max(worst, best);
+    }
+    const double reported = q["figures"]["boundary"]["absolute"];
+    // quality.json samples the curve at 2000 equally spaced points, the test 64 points per
+    // segment (25600): the reported maximum is at most the denser one and close to it.
+    EXPECT_LE(reported, worst * (1 + 1e-9)) << mode;
+    EXPECT_GE(reported, 0.95 * worst) << mode;
+    EXPECT_LE(q["figures"]["boundary"]["relative"].get<double>(),
+              0.5 * q["initial_figures"]["boundary"]["relative"].get<double>())
+        << mode << ": the boundary term did not pull the web to the curve";
+    EXPECT_TRUE(q["figures"]["proximity"].is_null());
+  }
+}
+
+// The ICP variant (paper Sec. 3, samples of the reference pulled to their closest web points):
+// the web stays planar and the reported proximity agrees with a brute-force recomputation.
+// (Alone it lets the web's rim drift past the reference's border; the paper pairs it with a
+// boundary term.)
+TEST(Cli, ReferenceToWebProximity) {
+  TempDir d;
+  writeWaveObj(d / "wave.obj");
+  std::string job = planarJob("wave.obj", 600);
+  job.replace(job.find("\"web-to-reference\""), std::string("\"web-to-reference\"").size(),
+              "\"reference-to-web\", \"samples\": 3000");
+  write(d / "job.json", job);
+  const Result r = runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() +
+                             " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json q = readJson(d / "out" / "quality.json");
+  const Recomputed rc = recompute(readJson(d / "out" / "web.json"));
+  EXPECT_LE(q["figures"]["planarity"]["relative"].get<double>(), 0.009);
+  EXPECT_NEAR(q["figures"]["proximity"]["absolute"].get<double>(),
+              maxDistanceToObj(rc.V, d / "wave.obj"), 1e-9 * rc.diagonal);
+  const json& terms = q["solver"]["terms"];
+  ASSERT_EQ(terms.size(), 5u);
+  EXPECT_LT(terms[4]["final"].get<double>(), terms[4]["initial"].get<double>() + 1e-30);
+}

@@ -50,8 +50,8 @@ def expect_error(fn, text, what):
     check(False, what + ": no HexWebError")
 
 
+work = tempfile.mkdtemp(prefix="hexweb-freecad-test-")
 try:
-    work = tempfile.mkdtemp(prefix="hexweb-freecad-test-")
     doc = FreeCAD.newDocument("HexWebTest")
     surface = Part.read(os.path.join(args.source, "models", "surfaces", "tower_top.step"))
     tower = doc.addObject("Part::Feature", "Tower")
@@ -110,6 +110,20 @@ try:
     check(any(e.Curve.TypeId == "Part::GeomBSplineCurve" for m in spl for e in m.Shape.Edges),
           "B-spline curves")
 
+    # Ribs and nodes from web.step, when the run wrote one (here two boxes stand in for them).
+    import shutil
+    with_step = os.path.join(work, "with_step")
+    shutil.copytree(os.path.join(work, "run", "out"), with_step)
+    Part.makeCompound([Part.makeBox(100, 200, 300),
+                       Part.makeBox(50, 50, 50, FreeCAD.Vector(500, 0, 0))]).exportStep(
+        os.path.join(with_step, "web.step"))
+    g3 = hf.import_result(doc, with_step, "HexWeb with step")
+    parts = [g for g in g3.Group if g.Label == "Ribs and nodes"]
+    check(len(parts) == 1 and len(parts[0].Group) == 2, "ribs and nodes group from web.step")
+    if parts:
+        vol = sum(o.Shape.Volume for o in parts[0].Group)
+        check(abs(vol - (100 * 200 * 300 + 50 ** 3)) < 1e-3 * vol, "web.step solids volume %g" % vol)
+
     # User errors.
     expect_error(lambda: hf.find_binary(os.path.join(work, "no-hexweb")), "not found",
                  "missing binary")
@@ -135,6 +149,9 @@ except Exception:
     traceback.print_exc()
     failures.append("exception")
 
+if not failures:
+    import shutil
+    shutil.rmtree(work, ignore_errors=True)
 print("FAILED: %d checks" % len(failures) if failures else "PASSED")
 sys.stdout.flush()
 os._exit(1 if failures else 0)

@@ -9,3 +9,4 @@ hexweb_add_test(test_variants SOURCES variants_test.cpp
 target_compile_definitions(test_variants PRIVATE
                            HEXWEB_VARIANTS_CLI="$<TARGET_FILE:hexweb_variants_cli>")
 add_dependencies(test_variants hexweb hexweb_variants_cli)
+hexweb_add_test(test_sweep SOURCES sweep_test.cpp LIBS hexweb::io)

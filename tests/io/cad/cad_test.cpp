@@ -1,21 +1,22 @@
 // io/cad: exact members, ribs, strips, nodes, tri-hex, STEP/IGES/layout/cut list (issue 5).
+#include <gtest/gtest.h>
+
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
-#include <TopoDS_Compound.hxx>
-#include <GeomAdaptor_Curve.hxx>
 #include <Bnd_Box.hxx>
 #include <GCPnts_AbscissaPoint.hxx>
 #include <GProp_GProps.hxx>
+#include <GeomAdaptor_Curve.hxx>
 #include <Geom_BSplineCurve.hxx>
+#include <Geom_Circle.hxx>
 #include <Geom_Plane.hxx>
 #include <Geom_TrimmedCurve.hxx>
-#include <Geom_Circle.hxx>
-#include <IGESControl_Reader.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <IGESControl_Reader.hxx>
 #include <Interface_Static.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <TDF_ChildIterator.hxx>
@@ -24,11 +25,10 @@
 #include <TDocStd_Document.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <fstream>
 #include <map>
@@ -44,9 +44,9 @@
 namespace hexweb::io::cad {
 namespace {
 
+using io::testing::TempDir;
 using testing::cylinderWeb;
 using testing::heightFieldWeb;
-using io::testing::TempDir;
 
 ExportOptions opts(bool profiles = true, bool strips = false) {
   ExportOptions o;
@@ -136,11 +136,13 @@ TEST(CadOptions, BadValuesNameFileAndField) {
             "job.json: export.profiles.thickness: expected > 0, got 0");
   EXPECT_NE(err(R"({"strips": {"height": "a"}})").find("export.strips.height"), std::string::npos);
   EXPECT_NE(err(R"({"sheet": {"width": 1}})").find("export.sheet"), std::string::npos);
-  EXPECT_NE(err(R"({"trihex": {"every": 2, "offsets": [0, 0, 2]}})").find("export.trihex.offsets[2]"),
-            std::string::npos);
+  EXPECT_NE(
+      err(R"({"trihex": {"every": 2, "offsets": [0, 0, 2]}})").find("export.trihex.offsets[2]"),
+      std::string::npos);
   EXPECT_NE(err(R"({"layout": true})").find("export:"), std::string::npos);
   EXPECT_NE(err(R"({"profile": {}})").find("profile"), std::string::npos);
-  EXPECT_NE(err(R"({"trihex": {"keep": {"4": []}}})").find("export.trihex.keep"), std::string::npos);
+  EXPECT_NE(err(R"({"trihex": {"keep": {"4": []}}})").find("export.trihex.keep"),
+            std::string::npos);
 }
 
 TEST(CadMembers, PlanarMembersAreExactlyPlanarAndInterpolate) {
@@ -208,8 +210,8 @@ TEST(CadRibs, ValidPlanarPlatesOnTheInside) {
     const gp_Pnt c = g.CentreOfMass();
     double side = 0;
     for (int v : m.vertices)
-      side += (Eigen::Vector3d(c.X(), c.Y(), c.Z()) - Eigen::Vector3d(web.V.row(v))).dot(
-          cad.set.normals.row(v).transpose());
+      side += (Eigen::Vector3d(c.X(), c.Y(), c.Z()) - Eigen::Vector3d(web.V.row(v)))
+                  .dot(cad.set.normals.row(v).transpose());
     EXPECT_LT(side, 0) << r.name;
     // Two cap faces on planes at +-thickness/2.
     int caps = 0;
@@ -244,8 +246,9 @@ TEST(CadRibs, ArcsAreExactAndClosedRibsAreRings) {
 TEST(CadRibs, DepthBeyondCurvatureIsAnError) {
   ExportOptions o = opts();
   o.profiles->depth = 0.95;
-  EXPECT_NE(errorOf([&] { buildExport(cylinderWeb(24, 3, 1.0), o); })
-                .find("job.json: export.profiles.depth:"),
+  EXPECT_NE(errorOf([&] {
+              buildExport(cylinderWeb(24, 3, 1.0), o);
+            }).find("job.json: export.profiles.depth:"),
             std::string::npos);
 }
 
@@ -306,8 +309,7 @@ TEST(CadTriHex, KeptMembersBoundTrianglesAndHexagons) {
   o.trihex = TriHexOptions{};
   const lattice::Web web = heightFieldWeb(14);
   const CadExport cad = buildExport(web, o);
-  for (const Member& m : cad.set.members)
-    EXPECT_TRUE(TriHexOptions{}.keeps(m.family, m.index));
+  for (const Member& m : cad.set.members) EXPECT_TRUE(TriHexOptions{}.keeps(m.family, m.index));
   std::set<int> nodeVerts;
   for (const Node& n : cad.set.nodes) {
     EXPECT_EQ(n.members.size(), 2u);  // never three lines through one point
@@ -450,10 +452,12 @@ TEST(CadFiles, StepAndIgesRoundTrip) {
   const std::vector<double> sv = solidVolumes(step.shape);
   ASSERT_EQ(sv.size(), vols.size());
   for (size_t k = 0; k < sv.size(); ++k) EXPECT_NEAR(sv[k], vols[k], 1e-4 * vols[k]);
-  for (const char* name : {"web", "L1", "L2", "L3", "nodes"}) EXPECT_TRUE(step.named.count(name)) << name;
+  for (const char* name : {"web", "L1", "L2", "L3"}) EXPECT_TRUE(step.named.count(name)) << name;
   for (const Rib& r : cad.ribs) EXPECT_TRUE(step.named.count(r.name)) << r.name;
   for (const Strip& s : cad.strips) EXPECT_TRUE(step.named.count(s.name)) << s.name;
 
+  const auto nodeRows = readCsv(io::testing::readFile(tmp / "out" / "nodes.csv"));
+  EXPECT_EQ(nodeRows.size(), cad.set.nodes.size() + 1);
   // Cut list lengths = OCCT lengths of the member curves read back from the STEP file.
   const auto rows = readCsv(io::testing::readFile(tmp / "out" / "cutlist.csv"));
   ASSERT_EQ(rows.size(), static_cast<size_t>(members) + 1);
@@ -495,14 +499,18 @@ TEST(CadFiles, StepAndIgesRoundTrip) {
   EXPECT_EQ(count(lay.shape, TopAbs_SOLID), ribs);
   const std::string svg = io::testing::readFile(tmp / "out" / "layout.svg");
   for (const Rib& r : cad.ribs) {
-    ASSERT_TRUE(lay.named.count(r.name));
+    EXPECT_TRUE(lay.named.count(r.name)) << r.name;
     EXPECT_NE(svg.find(">" + r.name + "<"), std::string::npos);
+  }
+  for (TopExp_Explorer e(lay.shape, TopAbs_SOLID); e.More(); e.Next()) {  // placed instances
     Bnd_Box box;
-    BRepBndLib::AddOptimal(lay.named.at(r.name), box, false);
+    BRepBndLib::AddOptimal(e.Current(), box, false);
     double x0, y0, z0, x1, y1, z1;
     box.Get(x0, y0, z0, x1, y1, z1);
-    EXPECT_NEAR(z0, 0, 1e-7);
-    EXPECT_NEAR(z1, 0.01, 1e-7);
+    EXPECT_NEAR(z0, 0, 1e-6);  // boxes include the shape tolerance (1e-7)
+    EXPECT_NEAR(z1, 0.01, 1e-6);
+    EXPECT_GE(x0, 0);
+    EXPECT_LE(x1, cad.layout.sheetWidth + 1e-7);
   }
   const Layout& L = cad.layout;
   for (size_t a = 0; a < L.placements.size(); ++a) {
