@@ -1,5 +1,7 @@
 #include "io/job.h"
 
+#include "io/cad/export_options.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -339,19 +341,18 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   }
 }
 
-void readExport(const JsonNode& root, JobSpec& job) {
+void readExport(const JsonNode& root, const std::string& name, JobSpec& job) {
   const auto ex = root.find("export");
   if (!ex) return;
-  ex->requireObject({"step", "iges", "profiles"});
+  // The fabrication options (io/cad/README.md) are validated by their own parser.
+  const cad::ExportOptions options = cad::parseExportOptions(ex->json(), name);
   ExportSpec& e = job.exportSpec;
-  if (const auto v = ex->find("step")) e.step = v->toBool();
-  if (const auto v = ex->find("iges")) e.iges = v->toBool();
-  if (const auto pr = ex->find("profiles")) {
-    pr->requireObject({"depth", "thickness"});
-    ProfileSpec p;
-    if (const auto v = pr->find("depth")) p.depth = v->toPositive();
-    if (const auto v = pr->find("thickness")) p.thickness = v->toPositive();
-    e.profiles = p;
+  e.present = true;
+  e.block = ex->json().dump();
+  e.step = options.step;
+  e.iges = options.iges;
+  if (options.profiles) {
+    e.profiles = ProfileSpec{options.profiles->depth, options.profiles->thickness};
   }
 }
 
@@ -388,7 +389,7 @@ JobSpec parseJob(const std::string& text, const fs::path& file) {
   readProximity(root, job);
   readBoundary(root, job);
   readSolver(root, job);
-  readExport(root, job);
+  readExport(root, name, job);
   return job;
 }
 

@@ -39,13 +39,38 @@ std::string htmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '@': out += "&#64;"; break;  // no placeholder can come in with the title
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '@':
+        out += "&#64;";
+        break;  // no placeholder can come in with the title
+      default:
+        out += c;
     }
+  }
+  return out;
+}
+
+std::string base64(std::string_view bytes) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t k = 0; k < bytes.size(); k += 3) {
+    const size_t n = std::min<size_t>(3, bytes.size() - k);
+    unsigned v = 0;
+    for (size_t b = 0; b < 3; ++b)
+      v = v << 8 | (b < n ? static_cast<unsigned char>(bytes[k + b]) : 0u);
+    for (size_t c = 0; c < 4; ++c) out += c <= n ? digits[(v >> (18 - 6 * c)) & 63] : '=';
   }
   return out;
 }
@@ -120,25 +145,24 @@ std::array<std::vector<PolylineFigures>, 3> polylineFigures(
 }
 
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
-                       const reference::Surface* surface,
-                       const reference::BoundaryCurve* boundary, const std::string& title) {
+                       const reference::Surface* surface, const reference::BoundaryCurve* boundary,
+                       const std::string& title) {
   const lattice::Lattice& L = web.lattice;
   const Eigen::MatrixX3d& V = web.V;
   const int nv = L.numVertices();
+  if (nv == 0) throw std::invalid_argument("reportHtml: the web has no vertex");
   if (V.rows() != nv) throw std::invalid_argument("reportHtml: web.V has the wrong number of rows");
   const Eigen::Vector3d origin =
-      nv ? Eigen::Vector3d(0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff()).transpose())
-         : Eigen::Vector3d::Zero();
+      0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff()).transpose();
   const double diag = q.bboxDiagonal > 0.0 ? q.bboxDiagonal : 1.0;
   // 2^-20 of the diagonal (35 µm on a 35 m web) for positions; 1/16 of it for distances.
   const double step = diag / 1048576.0, distanceStep = step / 16.0;
 
   std::vector<double> distance;
-  if (surface && nv) {
+  if (surface) {
     distance.resize(nv);
-    tbb::parallel_for(0, nv, [&](int v) {
-      distance[v] = surface->closest(V.row(v).transpose()).distance;
-    });
+    tbb::parallel_for(
+        0, nv, [&](int v) { distance[v] = surface->closest(V.row(v).transpose()).distance; });
   }
   const auto figs = polylineFigures(web, surface ? &distance : nullptr);
 
@@ -166,10 +190,18 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
     const bool fair3 = q.fairnessIII.family[r - 1].has_value();
     for (size_t k = 0; k < L.polylines(r).size(); ++k) {
       const lattice::Polyline& pl = L.polylines(r)[k];
-      const lattice::PolylineInfo* info = k < web.info[r - 1].size() ? &web.info[r - 1][k] : nullptr;
+      const lattice::PolylineInfo* info =
+          k < web.info[r - 1].size() ? &web.info[r - 1][k] : nullptr;
       const PolylineFigures& f = figs[r - 1][k];
-      json p = {{"family", r}, {"index", pl.index}, {"part", pl.part}, {"closed", pl.closed},
-                {"vertices", pl.vertices}};
+      // Vertex ids as differences (mostly 1 or a row length): a third of the text.
+      json ids = json::array();
+      for (size_t s = 0; s < pl.vertices.size(); ++s)
+        ids.push_back(s ? pl.vertices[s] - pl.vertices[s - 1] : pl.vertices[0]);
+      json p = {{"family", r},
+                {"index", pl.index},
+                {"part", pl.part},
+                {"closed", pl.closed},
+                {"vertexSteps", std::move(ids)}};
       p["properties"] = info ? json(info->properties) : json::array();
       // Which figures were asked of this polyline (the ones measureQuality reports).
       json asked = json::array();
@@ -181,18 +213,22 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
       if (fair3) asked.push_back("fairness_iii");
       if (surface) asked.push_back("distance");
       p["asked"] = asked;
-      p["values"] = {{"kappa_g", opt(f.kappaG)},         {"planarity", opt(f.planarity)},
-                     {"circularity", opt(f.circularity)}, {"fairness_ii", opt(f.fairnessII)},
+      p["values"] = {{"kappa_g", opt(f.kappaG)},           {"planarity", opt(f.planarity)},
+                     {"circularity", opt(f.circularity)},  {"fairness_ii", opt(f.fairnessII)},
                      {"fairness_iii", opt(f.fairnessIII)}, {"distance", opt(f.distance)}};
       if (info && info->plane) {
         const auto& pn = *info->plane;
-        p["plane"] = {pn.n.x(), pn.n.y(), pn.n.z(), pn.d - pn.n.dot(origin)};
+        p["plane"] = {static_cast<float>(pn.n.x()), static_cast<float>(pn.n.y()),
+                      static_cast<float>(pn.n.z()), static_cast<float>(pn.d - pn.n.dot(origin))};
       }
       if (info && info->circle) {
         const auto& c = *info->circle;
         const Eigen::Vector3d o = c.center - origin;
-        p["circle"] = {o.x(), o.y(), o.z(), c.axis.x(), c.axis.y(), c.axis.z(),
-                       std::isfinite(c.radius) ? c.radius : -1.0};
+        json circle = json::array();
+        for (double x : {o.x(), o.y(), o.z(), c.axis.x(), c.axis.y(), c.axis.z(),
+                         std::isfinite(c.radius) ? c.radius : -1.0})
+          circle.push_back(static_cast<float>(x));
+        p["circle"] = std::move(circle);
       }
       pls.push_back(std::move(p));
     }
@@ -223,8 +259,11 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
                     {"relative", *f->relative()},
                     {"family", fam}});
   }
-  d["quality"] = {{"numVertices", q.numVertices}, {"numTriangles", q.numTriangles},
-                  {"bboxDiagonal", q.bboxDiagonal}, {"meanEdge", q.meanEdge}, {"rows", rows}};
+  d["quality"] = {{"numVertices", q.numVertices},
+                  {"numTriangles", q.numTriangles},
+                  {"bboxDiagonal", q.bboxDiagonal},
+                  {"meanEdge", q.meanEdge},
+                  {"rows", rows}};
   d["colormap"] = heatStops();
   d["familyColors"] = json::array({{0.17, 0.42, 0.69}, {0.80, 0.36, 0.13}, {0.18, 0.55, 0.35}});
 
@@ -254,8 +293,13 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
   for (const viewer::Asset& a : viewer::modules()) {
     modules += "<script type=\"text/plain\" data-module=\"";
     modules += a.name;
-    modules += "\">";
-    modules.append(a.text.data(), a.text.size());
+    if (a.gzip) {
+      modules += "\" data-gzip=\"base64\">";
+      modules += base64(a.text);
+    } else {
+      modules += "\">";
+      modules.append(a.text.data(), a.text.size());
+    }
     modules += "</script>\n";
   }
   std::string page(viewer::reportTemplate());
@@ -267,8 +311,8 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
   const size_t dataAt = page.find("@HEXWEB_DATA@"), modAt = page.find("@HEXWEB_MODULES@");
   if (dataAt == std::string::npos || modAt == std::string::npos || modAt < dataAt)
     throw std::logic_error("report.html template: data/module placeholders missing");
-  return page.substr(0, dataAt) + data +
-         page.substr(dataAt + 13, modAt - dataAt - 13) + modules + page.substr(modAt + 16);
+  return page.substr(0, dataAt) + data + page.substr(dataAt + 13, modAt - dataAt - 13) + modules +
+         page.substr(modAt + 16);
 }
 
 }  // namespace hexweb::io

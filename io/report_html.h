@@ -37,7 +37,7 @@ const std::vector<std::array<double, 3>>& heatStops();
 
 // The page. `surface` and `boundary` may be null; `q` is the run's quality (measureQuality).
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
-                       const reference::Surface* surface,
-                       const reference::BoundaryCurve* boundary, const std::string& title);
+                       const reference::Surface* surface, const reference::BoundaryCurve* boundary,
+                       const std::string& title);
 
 }  // namespace hexweb::io

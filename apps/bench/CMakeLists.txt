@@ -9,3 +9,5 @@ if(HEXWEB_BUILD_BENCHMARKS)
   set_target_properties(hexweb-bench-planar PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                         ${PROJECT_BINARY_DIR}/bin)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/export.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/variants.cmake)

@@ -1,7 +1,7 @@
 // hexweb-bench-export: fabrication export (issue 5) of a >= 13k-vertex web with ribs on every
 // member to web.step, web.igs, layout.step/.svg and cutlist.csv; prints the median of several
 // runs and the per-phase times of the last one.
-//   hexweb-bench-export [--runs N] [WEB.json [JOB.json]]
+//   hexweb-bench-export [--runs N] [-o DIR (keep the files)] [WEB.json [JOB.json]]
 // Without a web: a 116 x 116 lattice (13456 vertices, 463 members) on a smooth height field,
 // every polyline exactly planar in a vertical plane.
 #include <unistd.h>
@@ -13,8 +13,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -65,10 +65,13 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 int main(int argc, char** argv) {
   Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
   int runs = 3;
+  std::string keep;
   std::vector<std::string> files;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--runs") == 0 && a + 1 < argc)
       runs = std::max(1, std::atoi(argv[++a]));
+    else if (std::strcmp(argv[a], "-o") == 0 && a + 1 < argc)
+      keep = argv[++a];
     else
       files.push_back(argv[a]);
   }
@@ -82,10 +85,11 @@ int main(int argc, char** argv) {
       opt.profiles = io::cad::ProfileOptions{0.05, 0.01};
       opt.sheet = io::cad::SheetOptions{13.0, 2.5, 0.01};
     }
-    const fs::path dir =
-        fs::temp_directory_path() / ("hexweb-bench-export-" + std::to_string(::getpid()));
+    const fs::path dir = !keep.empty() ? fs::path(keep)
+                                       : fs::temp_directory_path() /
+                                             ("hexweb-bench-export-" + std::to_string(::getpid()));
     std::vector<double> total, cpu;
-    double tBuild = 0, tStep = 0, tIges = 0, tLayout = 0;
+    double tBuild = 0, tStep = 0, tIges = 0, tLayout = 0, tCommit = 0;
     io::cad::CadExport cad;
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -105,7 +109,9 @@ int main(int argc, char** argv) {
       out.add("layout.svg", io::cad::layoutSvg(cad.layoutItems, cad.layout, cad.units));
       out.add("cutlist.csv", io::cad::cutlistCsv(cad));
       tLayout = seconds(t);
+      t = std::chrono::steady_clock::now();
       out.commit();
+      tCommit = seconds(t);
       total.push_back(seconds(t0));
       cpu.push_back(cpuSeconds() - c0);
     }
@@ -114,12 +120,14 @@ int main(int argc, char** argv) {
     std::printf("export of %d vertices: %zu members, %zu ribs, %zu strips, %zu nodes, %d sheets\n",
                 web.lattice.numVertices(), cad.set.members.size(), cad.ribs.size(),
                 cad.strips.size(), cad.set.nodes.size(), cad.layout.sheets);
-    std::printf("last run: build %.2f s, web.step %.2f s, web.igs %.2f s, layout+cutlist %.2f s\n",
-                tBuild, tStep, tIges, tLayout);
+    std::printf(
+        "last run: build %.2f s, web.step %.2f s, web.igs %.2f s, layout+cutlist %.2f s, "
+        "commit %.2f s\n",
+        tBuild, tStep, tIges, tLayout, tCommit);
     std::printf("median of %d runs: %.2f s wall, %.2f s CPU (target <= 10 s)\n", runs,
                 total[total.size() / 2], cpu[cpu.size() / 2]);
     std::error_code ec;
-    fs::remove_all(dir, ec);
+    if (keep.empty()) fs::remove_all(dir, ec);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexweb-bench-export: %s\n", e.what());
     return 1;

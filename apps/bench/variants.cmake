@@ -4,6 +4,6 @@
 add_custom_target(bench-variants
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_variants.sh $<TARGET_FILE:hexweb>
           ${PROJECT_BINARY_DIR}/tests/apps/variants/hexweb_variants_cli
-  DEPENDS hexweb
   USES_TERMINAL
   COMMENT "hexweb variants: -j 2 against -j 1")
+add_dependencies(bench-variants hexweb)

@@ -6,10 +6,15 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "apps/hexweb/commands.h"
+#include "apps/hexweb/export_command.h"
+#include "apps/hexweb/variants_command.h"
 #include "io/job.h"
 
 int main(int argc, char** argv) {
@@ -51,6 +56,29 @@ int main(int argc, char** argv) {
   deform->add_option("-o,--output", outDir, "output folder")->required();
   addCommon(deform);
 
+  std::string exportJob;
+  CLI::App* exportCmd = app.add_subcommand(
+      "export", "fabrication data of a web: STEP/IGES members and ribs, layout, cut list");
+  exportCmd->add_option("WEB", webFile, "web file (hexweb-web/1)")->required();
+  exportCmd->add_option("--job", exportJob, "job file whose \"export\" block sets the options");
+  exportCmd->add_option("-o,--output", outDir, "output folder")->required();
+  exportCmd->add_flag("--quiet,-q", common.quiet, "no progress on stderr");
+
+  std::vector<std::string> variantsInputs;
+  std::string shard, sortBy;
+  int jobs = 1;
+  bool merge = false;
+  CLI::App* variants =
+      app.add_subcommand("variants", "run the design variants of a sweep file (hexweb-sweep/1)");
+  variants->add_option("SWEEP", variantsInputs, "sweep file; with --merge: the shard folders")
+      ->required();
+  variants->add_option("-o,--output", outDir, "output folder")->required();
+  variants->add_option("-j,--jobs", jobs, "parallel workers, one CPU each (default 1)");
+  variants->add_option("--shard", shard, "run only part i of n (i/n, 1 <= i <= n)");
+  variants->add_option("--sort", sortBy, "summary column to sort by (-COLUMN: descending)");
+  variants->add_flag("--merge", merge, "join the output folders of shards into one summary");
+  variants->add_flag("--quiet,-q", common.quiet, "no progress on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,6 +91,16 @@ int main(int argc, char** argv) {
     if (dof->parsed()) return hexweb::app::cmdDof(jobFile, common);
     if (planar->parsed()) return hexweb::app::cmdPlanar(inputFile, outDir, common);
     if (deform->parsed()) return hexweb::app::cmdDeform(inputFile, outDir, common);
+    if (exportCmd->parsed())
+      return hexweb::app::runExportCommand(webFile, exportJob, outDir, common.quiet);
+    if (variants->parsed()) {
+      if (!merge && variantsInputs.size() != 1)
+        throw hexweb::io::InputError("variants: expected one sweep file (or --merge DIR...)");
+      const std::vector<std::filesystem::path> dirs(variantsInputs.begin(), variantsInputs.end());
+      return hexweb::app::runVariantsCommand(
+          merge ? std::filesystem::path() : dirs.front(), outDir, jobs, shard, merge,
+          merge ? dirs : std::vector<std::filesystem::path>{}, sortBy, common.quiet);
+    }
   } catch (const hexweb::io::InputError& e) {
     std::cerr << "hexweb: " << e.what() << "\n";
     return 2;

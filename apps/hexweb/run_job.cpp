@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <set>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/cad/export.h"
 #include "io/output_dir.h"
 #include "io/planar_file.h"
 #include "io/reference_io.h"
@@ -92,8 +94,7 @@ lattice::Web flatDomain(const LoadedJob& lj, const lattice::Lattice& L,
     c -= oc / h;
   }
   web.V.resize(L.numVertices(), 3);
-  for (int v = 0; v < L.numVertices(); ++v)
-    web.V.row(v) = f.fromPlane(h * (q[v] - c)).transpose();
+  for (int v = 0; v < L.numVertices(); ++v) web.V.row(v) = f.fromPlane(h * (q[v] - c)).transpose();
   return web;
 }
 
@@ -110,6 +111,27 @@ terms::PlaneKind planeKind(const std::string& p) {
   return p == "horizontal" ? terms::PlaneKind::Horizontal
          : p == "vertical" ? terms::PlaneKind::Vertical
                            : terms::PlaneKind::Free;
+}
+
+// A term with one auxiliary fit (plane, circle) per polyline it was given.
+template <class TermT>
+struct FitOwner {
+  int family;
+  std::vector<const lattice::Polyline*> polylines;
+  const TermT* term;
+};
+
+// Copies each owner's fits into web.info: store(term, k, info of the k-th polyline). The
+// owners' polyline pointers point into L, whose polylines are web.info's.
+template <class TermT, class Store>
+void storeFits(const std::vector<FitOwner<TermT>>& owners, const lattice::Lattice& L,
+               lattice::Web& web, Store store) {
+  for (const auto& o : owners) {
+    const auto& pls = L.polylines(o.family);
+    for (size_t k = 0; k < o.polylines.size(); ++k)
+      store(*o.term, static_cast<int>(k),
+            web.info[o.family - 1][static_cast<size_t>(o.polylines[k] - pls.data())]);
+  }
 }
 
 bool meetsTargets(const analysis::QualityReport& q,
@@ -177,11 +199,10 @@ LoadedJob loadJob(const std::filesystem::path& jobFile) {
         io::readSurface(job.reference.surface, job.reference.meshTolerance));
   if (job.reference.boundaryIsSurfaceBoundary) {
     if (!lj.surface) inputError(job, "reference.boundary", "surface-boundary needs a surface");
-    lj.boundary =
-        std::make_unique<reference::BoundaryCurve>(io::surfaceBoundary(*lj.surface));
+    lj.boundary = std::make_unique<reference::BoundaryCurve>(io::surfaceBoundary(*lj.surface));
   } else if (!job.reference.boundaryFile.empty()) {
-    lj.boundary = std::make_unique<reference::BoundaryCurve>(
-        io::readBoundary(job.reference.boundaryFile));
+    lj.boundary =
+        std::make_unique<reference::BoundaryCurve>(io::readBoundary(job.reference.boundaryFile));
   }
   lj.loadSeconds = since(t0);
   return lj;
@@ -218,8 +239,8 @@ lattice::Web initialWeb(const LoadedJob& lj) {
     if (domain == "footprint") {
       lattice::Footprint fp;
       try {
-        fp = lattice::footprintLattice(outlineIn(lj, frame), job.lattice.vertices,
-                                       job.lattice.edge);
+        fp =
+            lattice::footprintLattice(outlineIn(lj, frame), job.lattice.vertices, job.lattice.edge);
       } catch (const std::invalid_argument& e) {
         inputError(job, "lattice", e.what());
       }
@@ -244,8 +265,9 @@ lattice::Web initialWeb(const LoadedJob& lj) {
     web.units = job.units;
   }
   if (web.lattice.numInterior() == 0)
-    inputError(job, "lattice", "the lattice has no interior vertex (" +
-                                   std::to_string(web.lattice.numVertices()) + " vertices)");
+    inputError(job, "lattice",
+               "the lattice has no interior vertex (" + std::to_string(web.lattice.numVertices()) +
+                   " vertices)");
   if (!web.V.allFinite()) inputError(job, "init", "initial positions are not finite");
   assignProperties(job, web);
   return web;
@@ -281,18 +303,8 @@ RunResult runJob(const LoadedJob& lj,
   const double scale = res.initialQuality.meanEdge > 0 ? res.initialQuality.meanEdge : 1.0;
 
   solve::Problem problem(res.initial.V);
-  struct PlaneOwner {
-    int family;
-    std::vector<const lattice::Polyline*> polylines;
-    const terms::PlanarTerm* term;
-  };
-  std::vector<PlaneOwner> planeOwners;
-  struct CircleOwner {
-    int family;
-    std::vector<const lattice::Polyline*> polylines;
-    const terms::CircularTerm* term;
-  };
-  std::vector<CircleOwner> circleOwners;
+  std::vector<FitOwner<terms::PlanarTerm>> planeOwners;
+  std::vector<FitOwner<terms::CircularTerm>> circleOwners;
   // All three families geodesic on every polyline: the simplified f_geod^all (Sec. 3.2).
   std::array<const io::PropertySpec*, 3> geodesicAll = {nullptr, nullptr, nullptr};
   for (const auto& p : job.properties)
@@ -309,13 +321,14 @@ RunResult runJob(const LoadedJob& lj,
     const std::string field = "properties[" + std::to_string(k) + "]";
     const std::string label = p.property + " L" + std::to_string(p.family) +
                               (p.every > 1 ? " every " + std::to_string(p.every) : "");
-    const size_t minVertices = p.property == "horizontal" ? 2
+    const size_t minVertices = p.property == "horizontal"                           ? 2
                                : p.property == "circular" || p.property == "planar" ? 4
                                                                                     : 3;
     auto pls = selected(L, p.family, p.every, p.offset, minVertices);
     if (pls.empty())
-      inputError(job, field, "selects no polyline with at least " + std::to_string(minVertices) +
-                                 " vertices on this lattice");
+      inputError(job, field,
+                 "selects no polyline with at least " + std::to_string(minVertices) +
+                     " vertices on this lattice");
     if (p.property == "geodesic") {
       if (useGeodesicAll) continue;
       auto term = std::make_unique<terms::GeodesicTerm>(L, p.family, pls, scale, label);
@@ -329,8 +342,8 @@ RunResult runJob(const LoadedJob& lj,
       circleOwners.push_back({p.family, pls, term.get()});
       problem.addTerm(std::move(term));
     } else {
-      auto term = std::make_unique<terms::PlanarTerm>(problem, pls, planeKind(p.property), scale,
-                                                      label);
+      auto term =
+          std::make_unique<terms::PlanarTerm>(problem, pls, planeKind(p.property), scale, label);
       term->setNormalizedWeight(p.weight);
       planeOwners.push_back({p.family, pls, term.get()});
       problem.addTerm(std::move(term));
@@ -368,17 +381,16 @@ RunResult runJob(const LoadedJob& lj,
   if (job.boundary.enabled) {
     const auto& loops = L.boundaryLoops();
     if (loops.empty()) inputError(job, "boundary", "the lattice has no boundary loop");
-    const auto& loop = *std::max_element(loops.begin(), loops.end(), [](auto& a, auto& b) {
-      return a.size() < b.size();
-    });
+    const auto& loop = *std::max_element(loops.begin(), loops.end(),
+                                         [](auto& a, auto& b) { return a.size() < b.size(); });
     std::unique_ptr<solve::Term> term;
     if (job.boundary.mode == "tangent") {
       term = std::make_unique<terms::BoundaryTangentTerm>(*lj.boundary, loop);
     } else {
-      const int n = job.boundary.samples > 0 ? job.boundary.samples
-                                             : 4 * static_cast<int>(loop.size());
-      term = std::make_unique<terms::BoundaryClosestTerm>(loop, true,
-                                                          lj.boundary->sampleUniform(n));
+      const int n =
+          job.boundary.samples > 0 ? job.boundary.samples : 4 * static_cast<int>(loop.size());
+      term =
+          std::make_unique<terms::BoundaryClosestTerm>(loop, true, lj.boundary->sampleUniform(n));
     }
     term->setNormalizedWeight(job.boundary.weight);
     problem.addTerm(std::move(term));
@@ -412,37 +424,35 @@ RunResult runJob(const LoadedJob& lj,
     res.summary.termination = solve::Termination::Converged;
     res.summary.message = "quality targets reached";
   }
-  if (!res.summary.usable())
-    throw std::runtime_error("solver failed: " + res.summary.message);
+  if (!res.summary.usable()) throw std::runtime_error("solver failed: " + res.summary.message);
 
   res.web = res.initial;
   res.web.V = problem.positions();
-  for (const PlaneOwner& o : planeOwners) {
-    auto& info = res.web.info[o.family - 1];
-    const auto& pls = L.polylines(o.family);
-    for (int k = 0; k < o.term->numPlanes(); ++k) {
-      const size_t idx = static_cast<size_t>(o.polylines[k] - pls.data());
-      info[idx].plane = o.term->plane(k, problem.x().data());
-    }
-  }
-  for (const CircleOwner& o : circleOwners) {
-    auto& info = res.web.info[o.family - 1];
-    const auto& pls = L.polylines(o.family);
-    for (int k = 0; k < o.term->numCircles(); ++k) {
-      const size_t idx = static_cast<size_t>(o.polylines[k] - pls.data());
-      info[idx].circle = o.term->circle(k, problem.x().data());
-    }
-  }
+  const double* x = problem.x().data();
+  storeFits(planeOwners, L, res.web,
+            [&](const terms::PlanarTerm& t, int k, lattice::PolylineInfo& i) {
+              i.plane = t.plane(k, x);
+            });
+  storeFits(circleOwners, L, res.web,
+            [&](const terms::CircularTerm& t, int k, lattice::PolylineInfo& i) {
+              i.circle = t.circle(k, x);
+            });
   res.quality = analysis::measureQuality(res.web, qreq);
   return res;
 }
 
 void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesystem::path& dir) {
   io::OutputDir out(dir);
+  if (lj.job.exportSpec.present) {
+    // Fabrication data (web.step, web.igs, layout, cut list, nodes) from the job's export block.
+    const io::cad::ExportOptions options = io::cad::parseExportOptions(
+        nlohmann::json::parse(lj.job.exportSpec.block), lj.job.file.string());
+    io::cad::addExportFiles(r.web, options, out);
+  }
   out.add("web.json", io::webToJson(r.web));
   out.add("web.obj", io::webToObj(r.web));
-  out.add("quality.json", io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof,
-                                            lj.job.name));
+  out.add("quality.json",
+          io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof, lj.job.name));
   out.add("report.md", io::reportMarkdown(r.quality, &r.initialQuality, &r.summary, &r.dof,
                                           lj.job.name, lj.job.file.filename().string()));
   out.commit();

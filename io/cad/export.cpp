@@ -41,6 +41,23 @@ std::mutex& translatorMutex() {
   return m;
 }
 
+// Sets translator statics for one write and puts the old values back afterwards, so other
+// STEP/IGES users in the process see their own settings.
+class StaticSettings {
+ public:
+  void set(const char* name, const std::string& value) {
+    old_.emplace_back(name, Interface_Static::CVal(name));
+    Interface_Static::SetCVal(name, value.c_str());
+  }
+  ~StaticSettings() {
+    for (auto it = old_.rbegin(); it != old_.rend(); ++it)
+      Interface_Static::SetCVal(it->first.c_str(), it->second.c_str());
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> old_;
+};
+
 double metresPerUnit(const std::string& u) {
   if (u == "mm") return 1e-3;
   if (u == "cm") return 1e-2;
@@ -113,11 +130,12 @@ void writeStep(Document& d, const std::string& units, const fs::path& path) {
   std::lock_guard<std::mutex> lock(translatorMutex());
   STEPControl_Controller::Init();
   // Before the writer exists: it takes the output unit when it makes its model.
-  Interface_Static::SetCVal("write.step.schema", "AP214IS");
-  Interface_Static::SetCVal("write.step.unit", stepUnit(units).c_str());
+  StaticSettings settings;
+  settings.set("write.step.schema", "AP214IS");
+  settings.set("write.step.unit", stepUnit(units));
   // No p-curves: every face is a plane or an extrusion, where readers rebuild them at once;
   // writing them costs about a third of the export time.
-  Interface_Static::SetIVal("write.surfacecurve.mode", 0);
+  settings.set("write.surfacecurve.mode", "Off");
   STEPCAFControl_Writer w;
   w.SetNameMode(true);
   w.SetColorMode(true);
@@ -195,8 +213,9 @@ void writeWebIges(const CadExport& cad, const fs::path& path) {
   fillWebDocument(cad, d);
   std::lock_guard<std::mutex> lock(translatorMutex());
   IGESControl_Controller::Init();
-  Interface_Static::SetCVal("write.iges.unit", igesUnit(cad.units).c_str());
-  Interface_Static::SetIVal("write.iges.brep.mode", 1);  // solids as B-rep (MSBO), not faces
+  StaticSettings settings;
+  settings.set("write.iges.unit", igesUnit(cad.units));
+  settings.set("write.iges.brep.mode", "BRep");  // solids as B-rep (MSBO), not faces
   IGESCAFControl_Writer w;
   w.SetNameMode(true);
   w.SetColorMode(true);

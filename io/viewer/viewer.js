@@ -54,23 +54,30 @@ const linear = (c) => c.map((x) => (x <= 0.04045 ? x / 12.92 : Math.pow((x + 0.0
 
 // ---- renderer, camera, lights
 // On a software renderer (headless, no GPU) multisampling and fat lines cost seconds per frame:
-// there the page draws GL lines without MSAA, except for stills.
-function softwareRenderer() {
+// there the page draws GL lines without MSAA, except for stills. The context that tells is kept
+// for the renderer when it is the one wanted (a second context costs ~0.1 s there).
+function probeContext() {
   try {
-    const gl = document.createElement('canvas').getContext('webgl2');
-    if (!gl) return false;
+    const canvas = document.createElement('canvas');
+    const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true });
+    if (!gl) return { software: false };
     const ext = gl.getExtension('WEBGL_debug_renderer_info');
     const name = String(gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    const software = /swiftshader|llvmpipe|softpipe|software/i.test(name);
+    if (software && !still) return { software, canvas, context: gl };
     const lose = gl.getExtension('WEBGL_lose_context');
     if (lose) lose.loseContext();
-    return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+    return { software };
   } catch (e) {
-    return false;
+    return { software: false };
   }
 }
-const software = softwareRenderer();
-const renderer = new THREE.WebGLRenderer({ antialias: !software || !!still,
-  preserveDrawingBuffer: true });
+const probe = probeContext();
+const software = probe.software;
+const tProbed = performance.now();
+const renderer = probe.context
+  ? new THREE.WebGLRenderer({ canvas: probe.canvas, context: probe.context })
+  : new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 renderer.setSize(window.innerWidth, window.innerHeight);
 renderer.setClearColor(0xf4f4f2, 1);
@@ -88,7 +95,7 @@ const controls = new OrbitControls(camera, renderer.domElement);
 function setView(name) {
   const dirs = { top: [0, 0, 1], front: [0, -1, 0.0001], iso: [1, -1.2, 0.9] };
   const d = unit(dirs[name] || dirs.iso);
-  const dist = (0.5 * diag) / Math.sin((camera.fov / 2) * Math.PI / 180) * 1.05 /
+  const dist = (0.5 * diag) / Math.sin((camera.fov / 2) * Math.PI / 180) * 0.9 /
     Math.min(1, camera.aspect);
   camera.up.set(...(name === 'top' ? [0, 1, 0] : [0, 0, 1]));
   camera.position.set(...mul(d, dist));
@@ -130,6 +137,10 @@ const hitSegment = (hit) => (hit.object.isLineSegments2 ? hit.faceIndex : Math.f
 
 // ---- the web: one object per family, segment -> polyline kept for colors and picking
 const polylines = D.polylines;
+for (const pl of polylines) {
+  let v = 0;
+  pl.vertices = pl.vertexSteps.map((d) => (v += d));
+}
 const families = [1, 2, 3].map((f) => {
   const ids = [];
   polylines.forEach((pl, k) => { if (pl.family === f) ids.push(k); });
@@ -171,7 +182,8 @@ if (D.surface && D.surface.triangles.length) {
   g.computeVertexNormals();
   surface = new THREE.Mesh(g, new THREE.MeshLambertMaterial({
     color: 0xaab8c8, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false,
-    polygonOffset: true, polygonOffsetFactor: 2, polygonOffsetUnits: 2 }));
+    polygonOffset: true, polygonOffsetFactor: 2, polygonOffsetUnits: 2,
+    forceSinglePass: true }));  // one pipeline, not back then front: ~0.3 s less on software GL
   surface.renderOrder = -1;  // before the web
   scene.add(surface);
 }
@@ -370,6 +382,8 @@ function selectPolyline(k) {
     selectionObjects.push(cl);
   }
   for (const o of selectionObjects) scene.add(o);
+  sceneState.selected = { family: pl.family, index: pl.index, part: pl.part,
+    fit: pl.plane ? 'plane' : pl.circle ? 'circle' : null, objects: selectionObjects.length };
   const rows = figures.map((f) => `<tr><td>${f.label}</td><td>${fmt(pl.values[f.key])}</td>
     <td>${fmt(pl.values[f.key] != null ? pl.values[f.key] * f.scale : null)}</td></tr>`).join('');
   const fitText = pl.plane ? `plane n=(${pl.plane.slice(0, 3).map(fmt)}), d=${fmt(pl.plane[3])}`
@@ -378,7 +392,12 @@ function selectPolyline(k) {
     ${pl.vertices.length} vertices${pl.closed ? ', closed' : ''}<br>asked: ${pl.properties.join(', ') || '–'}
     <br>${fitText}<table><tr><th></th><th>abs.</th><th>rel.</th></tr>${rows}</table>
     <button id="unselect">clear</button>`;
-  $('unselect').onclick = () => { clearSelection(); $('selection').textContent = ''; render(); };
+  $('unselect').onclick = () => {
+    clearSelection();
+    sceneState.selected = null;
+    $('selection').textContent = '';
+    render();
+  };
   render();
 }
 const raycaster = new THREE.Raycaster();
@@ -461,7 +480,7 @@ requestAnimationFrame(() => requestAnimationFrame(() => {
   sceneState.loadMs = performance.now();
   // Milliseconds since navigation: module start, data parsed, scene built, first frame
   // submitted, first frame presented.
-  sceneState.timings = { start: tStart, parsed: tParsed, built: tBuilt, drawn: tDrawn,
-    presented: sceneState.loadMs };
+  sceneState.timings = { ...window.hexwebLoad, start: tStart, parsed: tParsed, probed: tProbed,
+    built: tBuilt, drawn: tDrawn, presented: sceneState.loadMs };
   sceneState.ready = true;
 }));

@@ -9,8 +9,9 @@
 namespace hexweb::io::viewer {
 
 struct Asset {
-  const char* name;  // "three", "OrbitControls.js", ..., "viewer.js"
-  std::string_view text;
+  const char* name;       // "three", "OrbitControls.js", ..., "viewer.js"
+  std::string_view text;  // the file, or its gzip stream when `gzip`
+  bool gzip = false;
 };
 
 // ES modules in dependency order; the last one is the viewer.

@@ -31,7 +31,8 @@ Eigen::MatrixX3d Problem::positions() const {
 std::vector<double> Problem::termEnergies(const Eigen::VectorXd& x) const {
   std::vector<double> e;
   for (const auto& t : terms_) {
-    const double sum = tbb::parallel_reduce(
+    // Deterministic: the same sum whatever the thread count, so runs are reproducible.
+    const double sum = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<int>(0, t->numBlocks(), 512), 0.0,
         [&](const tbb::blocked_range<int>& range, double acc) {
           std::vector<double> r;

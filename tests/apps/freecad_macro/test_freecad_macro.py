@@ -104,7 +104,8 @@ try:
 
     # Members as B-splines from the same result.
     g2 = hf.import_result(doc, os.path.join(work, "run", "out"), "HexWeb splines", bspline=True)
-    spl = [m for g in g2.Group if g.TypeId == "App::DocumentObjectGroup" for m in g.Group]
+    spl = [m for g in g2.Group if g.TypeId == "App::DocumentObjectGroup"
+           and not g.Label.startswith("Ribs and nodes") for m in g.Group]
     check(len(spl) == len(members), "B-spline members")
     check(all(m.Shape.isValid() for m in spl), "B-spline members valid")
     check(any(e.Curve.TypeId == "Part::GeomBSplineCurve" for m in spl for e in m.Shape.Edges),
@@ -118,7 +119,8 @@ try:
                        Part.makeBox(50, 50, 50, FreeCAD.Vector(500, 0, 0))]).exportStep(
         os.path.join(with_step, "web.step"))
     g3 = hf.import_result(doc, with_step, "HexWeb with step")
-    parts = [g for g in g3.Group if g.Label == "Ribs and nodes"]
+    # FreeCAD keeps labels unique per document: the group may be "Ribs and nodes001".
+    parts = [g for g in g3.Group if g.Label.startswith("Ribs and nodes")]
     check(len(parts) == 1 and len(parts[0].Group) == 2, "ribs and nodes group from web.step")
     if parts:
         vol = sum(o.Shape.Volume for o in parts[0].Group)

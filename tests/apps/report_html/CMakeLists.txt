@@ -16,4 +16,5 @@ add_test(NAME report_html.browser
          COMMAND ${HEXWEB_NODE} --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/report_html_test.mjs)
 set_tests_properties(report_html.browser PROPERTIES
   FIXTURES_REQUIRED report_html_runs LABELS browser TIMEOUT 600
+  RUN_SERIAL TRUE  # the 2 s load budget is measured on the 2-core machine, not beside a build
   ENVIRONMENT "HEXWEB_NPM_MODULES=${HEXWEB_NPM_MODULES};HEXWEB_RUNS=${runs};HEXWEB_RENDER=${PROJECT_BINARY_DIR}/bin/hexweb-render;HEXWEB_SHOTS=${CMAKE_CURRENT_BINARY_DIR}/shots")

@@ -130,6 +130,19 @@ test('members are colored by their figures; the largest value gets the top legen
       assert.ok(nonBackground(img) > 0.05 * img.w * img.h);
     }
   }
+  // A click on a member selects it and shows its fitted plane (the Fig. 6 job fits planes).
+  const box = await page.locator('#view canvas').boundingBox();
+  let selected = null;
+  for (let k = 0; k < 60 && !selected; ++k) {
+    const x = box.x + box.width * (0.4 + 0.2 * ((k * 7) % 10) / 10);
+    const y = box.y + box.height * (0.4 + 0.2 * Math.floor(k / 10) / 6);
+    await page.mouse.click(x, y);
+    selected = await page.evaluate(() => window.hexwebScene.selected);
+  }
+  assert.ok(selected, 'a click near the middle of the web selects a polyline');
+  assert.equal(selected.fit, 'plane');
+  assert.ok(selected.objects >= 3, 'highlight, fitted curve and plane patch');
+  assert.match(await page.textContent('#selection'), /plane n=/);
   // Fitted planes as light curves over the web, and the quality table.
   await page.check('#showFits');
   const rows = await page.$$eval('#table tr', (tr) => tr.length);

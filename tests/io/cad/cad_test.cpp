@@ -372,12 +372,12 @@ struct StepContent {
   std::map<std::string, TopoDS_Shape> named;  // part names -> shapes
 };
 
-StepContent readStep(const std::filesystem::path& p) {
+StepContent readStep(const std::filesystem::path& p, const char* unit = "M") {
   Handle(TDocStd_Document) doc;
   XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
-  XCAFDoc_DocumentTool::SetLengthUnit(doc, 1.0);
+  XCAFDoc_DocumentTool::SetLengthUnit(doc, std::string(unit) == "M" ? 1.0 : 1e-3);
   STEPCAFControl_Reader r;
-  Interface_Static::SetCVal("xstep.cascade.unit", "M");  // read in metres, as written
+  Interface_Static::SetCVal("xstep.cascade.unit", unit);  // read in the written unit
   r.SetNameMode(true);
   EXPECT_EQ(r.ReadFile(p.c_str()), IFSelect_RetDone);
   EXPECT_TRUE(r.Transfer(doc));
@@ -523,6 +523,28 @@ TEST(CadFiles, StepAndIgesRoundTrip) {
         EXPECT_LE(q[1] - p.sheet * L.sheetPitch, L.sheetHeight - L.margin + 1e-9);
       }
   }
+}
+
+TEST(CadFiles, ModelUnitsAreDeclared) {
+  TempDir tmp;
+  lattice::Web web = heightFieldWeb(5, 100.0);  // millimetres
+  web.units = "mm";
+  ExportOptions o = opts(false);
+  {
+    OutputDir out(tmp / "mm");
+    addExportFiles(web, o, out);
+    out.commit();
+  }
+  const std::string step = io::testing::readFile(tmp / "mm" / "web.step");
+  EXPECT_NE(step.find("SI_UNIT(.MILLI.,.METRE.)"), std::string::npos);
+  EXPECT_EQ(step.find("SI_UNIT($,.METRE.)"), std::string::npos);
+  const std::string iges = io::testing::readFile(tmp / "mm" / "web.igs");
+  EXPECT_NE(iges.find("2HMM"), std::string::npos);
+  // Coordinates are written as given (no scaling): the far corner is at x = 600 mm.
+  const StepContent c = readStep(tmp / "mm" / "web.step", "MM");
+  Bnd_Box box;
+  BRepBndLib::Add(c.shape, box);
+  EXPECT_NEAR(box.CornerMax().X(), 100.0 * (4 + 0.5 * 4), 1e-3);
 }
 
 TEST(CadFiles, BadOptionsWriteNothing) {
