@@ -23,7 +23,8 @@ constexpr long long kMaxVertices = 10'000'000;  // beyond this a job is a typo, 
 
 const std::vector<std::string> kDomains = {"footprint", "parallelogram", "hexagon", "triangle",
                                            "cylinder"};
-const std::vector<std::string> kInitMethods = {"project", "pca-plane", "planar-web", "file"};
+const std::vector<std::string> kInitMethods = {"project", "closest", "pca-plane", "planar-web",
+                                               "file"};
 const std::vector<std::string> kSurfaceExtensions = {".step", ".stp", ".iges", ".igs",
                                                      ".brep", ".obj", ".stl",  ".ply"};
 const std::vector<std::string> kCurveExtensions = {".step", ".stp",  ".iges",
@@ -178,9 +179,9 @@ void readInit(const JsonNode& root, const fs::path& baseDir, JobSpec& job) {
     return in && in->has("method") ? *in->find("method")
                                    : JsonNode(root.json(), root.file(), "init.method");
   };
-  if (init.method == "project" && !hasSurface(job))
-    where().fail("a method other than \"project\" (it needs reference.surface)",
-                 "\"project\" and no surface");
+  if ((init.method == "project" || init.method == "closest") && !hasSurface(job))
+    where().fail("a method other than \"" + init.method + "\" (it needs reference.surface)",
+                 "\"" + init.method + "\" and no surface");
   if (init.method == "pca-plane" && !hasBoundaryCurve(job))
     where().fail("a method other than \"pca-plane\" (it needs reference.boundary)",
                  "\"pca-plane\" and no boundary");

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> variantsInputs;
   std::string shard, sortBy;
   int jobs = 1;
-  bool merge = false;
+  bool merge = false, thumbnails = false;
   CLI::App* variants =
       app.add_subcommand("variants", "run the design variants of a sweep file (hexweb-sweep/1)");
   variants->add_option("SWEEP", variantsInputs, "sweep file; with --merge: the shard folders")
@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
   variants->add_option("--shard", shard, "run only part i of n (i/n, 1 <= i <= n)");
   variants->add_option("--sort", sortBy, "summary column to sort by (-COLUMN: descending)");
   variants->add_flag("--merge", merge, "join the output folders of shards into one summary");
+  variants->add_flag("--thumbnails", thumbnails,
+                     "render each variant's thumbnail (hexweb-render, headless Chromium) into "
+                     "summary.md");
   variants->add_flag("--quiet,-q", common.quiet, "no progress on stderr");
 
   try {
@@ -99,7 +102,7 @@ int main(int argc, char** argv) {
       const std::vector<std::filesystem::path> dirs(variantsInputs.begin(), variantsInputs.end());
       return hexweb::app::runVariantsCommand(
           merge ? std::filesystem::path() : dirs.front(), outDir, jobs, shard, merge,
-          merge ? dirs : std::vector<std::filesystem::path>{}, sortBy, common.quiet);
+          merge ? dirs : std::vector<std::filesystem::path>{}, sortBy, common.quiet, thumbnails);
     }
   } catch (const hexweb::io::InputError& e) {
     std::cerr << "hexweb: " << e.what() << "\n";

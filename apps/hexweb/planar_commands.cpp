@@ -9,6 +9,8 @@
 #include "io/job.h"
 #include "io/output_dir.h"
 #include "io/planar_file.h"
+#include "io/report_html.h"
+#include "kernel/analysis/quality.h"
 #include "io/web_io.h"
 #include "kernel/deform/deformation.h"
 #include "kernel/planar/cor4_constraints.h"
@@ -115,6 +117,9 @@ void addWebFiles(io::OutputDir& out, const io::PlanarFile& P,
   if (surface) out.add("curves.json", io::planarToJson(*surface, P.domain, P.h, P.name, P.units));
   out.add("constraints.json", constraints->dump(1) + "\n");
   out.add("quality.json", quality->dump(1) + "\n");
+  // The picture beside the numbers: the sampled web coloured by its planarity.
+  out.add("report.html", io::reportHtml(web, analysis::measureQuality(web, {}), nullptr, nullptr,
+                                        P.name.empty() ? P.file.filename().string() : P.name));
 }
 
 template <class F>

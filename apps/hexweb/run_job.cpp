@@ -13,6 +13,7 @@
 #include "io/planar_file.h"
 #include "io/reference_io.h"
 #include "io/report.h"
+#include "io/report_html.h"
 #include "io/web_io.h"
 #include "kernel/lattice/footprint.h"
 #include "kernel/planar/plane_web.h"
@@ -257,10 +258,20 @@ lattice::Web initialWeb(const LoadedJob& lj) {
                                                      : lattice::Lattice::triangle(s[0]);
       web = flatDomain(lj, L, frame, job.lattice.spacing);
     }
-    if (job.init.method == "project" && domain != "cylinder") {
-      if (!lj.surface) inputError(job, "init.method", "'project' needs reference.surface");
+    if (job.init.method == "closest" && domain != "cylinder") {
+      // Each lattice point to its closest point of the reference: not a trivial planar web.
       for (int v = 0; v < web.V.rows(); ++v)
         web.V.row(v) = lj.surface->closest(web.V.row(v).transpose()).point.transpose();
+    } else if (job.init.method == "project" && domain != "cylinder") {
+      if (!lj.surface) inputError(job, "init.method", "'project' needs reference.surface");
+      // Along the normal of the lattice's plane, so that the web covers the whole surface
+      // (a closest-point projection from the plane bunches up on steep parts); where the line
+      // misses the surface, the closest point.
+      for (int v = 0; v < web.V.rows(); ++v) {
+        const Eigen::Vector3d p = web.V.row(v).transpose();
+        const auto hit = lj.surface->lineHit(p, frame.e3);
+        web.V.row(v) = (hit ? hit->point : lj.surface->closest(p).point).transpose();
+      }
     }
     web.units = job.units;
   }
@@ -453,6 +464,8 @@ void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesys
   out.add("web.obj", io::webToObj(r.web));
   out.add("quality.json",
           io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof, lj.job.name));
+  out.add("report.html", io::reportHtml(r.web, r.quality, lj.surface.get(), lj.boundary.get(),
+                                        lj.job.name));
   out.add("report.md", io::reportMarkdown(r.quality, &r.initialQuality, &r.summary, &r.dof,
                                           lj.job.name, lj.job.file.filename().string()));
   out.commit();

@@ -323,16 +323,24 @@ void writeSummary(const fs::path& outDir, const Manifest& m, std::vector<Row> ro
   md += "Figures are relative (bounding-box diagonal 1); time_s is the wall time of the run; " +
         std::string("sorted by ") + key.column + (key.descending ? " (descending)" : "") + ".\n\n|";
   for (const std::string& n : c.names) md += " " + mdField(n) + " |";
-  md += "\n|";
-  for (size_t k = 0; k < c.names.size(); ++k) md += "---|";
+  md += " report |\n|";
+  for (size_t k = 0; k <= c.names.size(); ++k) md += "---|";
   md += "\n";
+  std::error_code ec;
   for (const Row& r : rows) {
     md += "|";
     for (const std::string& n : c.names) {
       const Cell cell = cellOf(r, c, n);
       md += " " + mdField(cell.number ? formatNumber(*cell.number, 4) : cell.text) + " |";
     }
-    md += "\n";
+    // Each variant's 3D report, with its thumbnail when one was rendered (--thumbnails).
+    std::string link;
+    if (fs::is_regular_file(outDir / r.id / "report.html", ec)) {
+      link = fs::is_regular_file(outDir / r.id / "thumb.png", ec)
+                 ? "[![" + r.id + "](" + r.id + "/thumb.png)](" + r.id + "/report.html)"
+                 : "[report](" + r.id + "/report.html)";
+    }
+    md += " " + link + " |\n";
   }
   io::writeFileAtomic(outDir / "summary.csv", csv);
   io::writeFileAtomic(outDir / "summary.md", md);
@@ -487,8 +495,32 @@ std::vector<Row> rowsOf(const fs::path& outDir, const Manifest& m,
 
 // ---------------------------------------------------------------- the two modes
 
+// Renders DIR/vNNNN/thumb.png (iso view, coloured like the report) for finished variants that
+// have a report.html and no thumbnail yet, with the hexweb-render program next to this binary
+// (headless Chromium). A variant whose thumbnail fails keeps its plain link.
+void renderThumbnails(const fs::path& outDir, const std::vector<Row>& rows, bool quiet) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path renderer = self.parent_path() / "hexweb-render";
+  if (ec || !fs::is_regular_file(renderer, ec)) {
+    if (!quiet) std::fprintf(stderr, "hexweb variants: no hexweb-render beside hexweb: no thumbnails\n");
+    return;
+  }
+  for (const Row& r : rows) {
+    const fs::path vdir = outDir / r.id;
+    if (r.status != "ok" || !fs::is_regular_file(vdir / "report.html", ec) ||
+        fs::is_regular_file(vdir / "thumb.png", ec))
+      continue;
+    const std::string cmd = "'" + renderer.string() + "' '" + (vdir / "report.html").string() +
+                            "' '" + (vdir / "thumb.png").string() +
+                            "' --views iso --size 320x240 >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0 && !quiet)
+      std::fprintf(stderr, "hexweb variants: %s: thumbnail failed\n", r.id.c_str());
+  }
+}
+
 int runSweep(const fs::path& sweepFile, const fs::path& outDir, int jobs, const std::string& shard,
-             const std::string& sortBy, bool quiet) {
+             const std::string& sortBy, bool quiet, bool thumbnails) {
   if (jobs < 1) throw io::InputError("-j: expected at least 1 worker, got " + std::to_string(jobs));
   const auto [shardIndex, shardCount] = parseShard(shard);
   const io::Sweep sweep = io::readSweep(sweepFile);
@@ -621,6 +653,7 @@ int runSweep(const fs::path& sweepFile, const fs::path& outDir, int jobs, const 
   }
 
   const std::vector<Row> rows = rowsOf(outDir, manifest, mine);
+  if (thumbnails) renderThumbnails(outDir, rows, quiet);
   writeSummary(outDir, manifest, rows, key, shard);
   const int failedAll = static_cast<int>(
       std::count_if(rows.begin(), rows.end(), [](const Row& r) { return r.status == "failed"; }));
@@ -704,13 +737,13 @@ int mergeShards(const fs::path& outDir, const std::vector<fs::path>& inputs,
 int runVariantsCommand(const fs::path& sweep, const fs::path& outDir, int jobs,
                        const std::string& shard, bool merge,
                        const std::vector<fs::path>& mergeInputs, const std::string& sortBy,
-                       bool quiet) {
+                       bool quiet, bool thumbnails) {
   if (merge) {
     if (!shard.empty()) throw io::InputError("--merge and --shard cannot be used together");
     return mergeShards(outDir, mergeInputs, sortBy, quiet);
   }
   if (!mergeInputs.empty()) throw io::InputError("folders to merge given without --merge");
-  return runSweep(sweep, outDir, jobs, shard, sortBy, quiet);
+  return runSweep(sweep, outDir, jobs, shard, sortBy, quiet, thumbnails);
 }
 
 }  // namespace hexweb::app

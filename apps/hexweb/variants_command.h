@@ -25,10 +25,11 @@ namespace hexweb::app {
 //
 // `sortBy`: a summary column (e.g. "planarity", "time_s", "lattice.vertices"), "-" in front for
 // descending; empty: variant order. Returns 0 when every variant succeeded, 1 when some failed,
-// 130 when interrupted.
+// 130 when interrupted. `thumbnails`: render each finished variant's thumb.png with
+// hexweb-render (headless Chromium) and show it in summary.md beside the link to its report.
 int runVariantsCommand(const std::filesystem::path& sweep, const std::filesystem::path& outDir,
                        int jobs, const std::string& shard, bool merge,
                        const std::vector<std::filesystem::path>& mergeInputs,
-                       const std::string& sortBy, bool quiet);
+                       const std::string& sortBy, bool quiet, bool thumbnails = false);
 
 }  // namespace hexweb::app

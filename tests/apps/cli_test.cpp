@@ -318,9 +318,14 @@ TEST_P(NewSurfaces, PlanarWebMeetsFig11Row46) {
   EXPECT_LE(f["planarity"]["relative"].get<double>(), 0.009) << GetParam();
   EXPECT_LE(f["fairness_iii"]["relative"].get<double>(), 0.01) << GetParam();
   EXPECT_LE(f["proximity"]["relative"].get<double>(), 0.002) << GetParam();
-  EXPECT_LE(f["planarity"]["relative"].get<double>(),
-            0.1 * q["initial_figures"]["planarity"]["relative"].get<double>())
-      << GetParam() << ": the optimizer did not planarize";
+  // The start (the lattice moved onto the surface along its plane's normal) is a trivial
+  // planar web (paper Sec. 2); the optimizer trades some of that for fairness.
+  EXPECT_LT(f["fairness_iii"]["relative"].get<double>(),
+            q["initial_figures"]["fairness_iii"]["relative"].get<double>())
+      << GetParam() << ": the optimizer did not fair the web";
+  const json& terms = q["solver"]["terms"];
+  EXPECT_LT(q["solver"]["final_energy"].get<double>(), q["solver"]["initial_energy"].get<double>());
+  EXPECT_EQ(terms.size(), 5u);
   const Recomputed rc = recompute(web);
   EXPECT_NEAR(f["planarity"]["absolute"].get<double>(), rc.planarity, 1e-9 * rc.diagonal);
   EXPECT_NEAR(f["fairness_iii"]["absolute"].get<double>(), rc.fairness3, 1e-9 * rc.diagonal);
@@ -440,4 +445,26 @@ TEST(Cli, ReferenceToWebProximity) {
   const json& terms = q["solver"]["terms"];
   ASSERT_EQ(terms.size(), 5u);
   EXPECT_LT(terms[4]["final"].get<double>(), terms[4]["initial"].get<double>() + 1e-30);
+}
+
+// From a non-trivial start (closest-point projection onto the steep tower top: polylines far
+// from planar), the optimizer reaches the paper's Fig. 11 row "4, 6".
+TEST(Cli, PlanarizesANonTrivialStart) {
+  TempDir d;
+  std::string job = planarJob((kModels / "surfaces" / "tower_top.step").string(), 2000);
+  job.insert(job.find("\"lattice\""), "\"init\": { \"method\": \"closest\" }, ");
+  write(d / "job.json", job);
+  const Result r = runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() +
+                             " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json q = readJson(d / "out" / "quality.json");
+  const auto& f = q["figures"];
+  const double before = q["initial_figures"]["planarity"]["relative"];
+  EXPECT_GT(before, 0.009) << "the start should violate the planarity threshold";
+  EXPECT_LE(f["planarity"]["relative"].get<double>(), 0.009);
+  EXPECT_LE(f["planarity"]["relative"].get<double>(), 0.1 * before);
+  EXPECT_LE(f["fairness_iii"]["relative"].get<double>(), 0.01);
+  EXPECT_LE(f["proximity"]["relative"].get<double>(), 0.002);
+  const Recomputed rc = recompute(readJson(d / "out" / "web.json"));
+  EXPECT_NEAR(f["planarity"]["absolute"].get<double>(), rc.planarity, 1e-9 * rc.diagonal);
 }

@@ -394,7 +394,7 @@ const BadJob kBadJobs[] = {
     {"boundary_mode", [](J& j) { j["boundary"]["mode"] = "nearest"; },
      "boundary.mode: expected one of \"closest\" or \"tangent\", got \"nearest\""},
     {"init_method", [](J& j) { j["init"]["method"] = "random"; },
-     "init.method: expected one of \"project\", \"pca-plane\", \"planar-web\" or \"file\", got "
+     "init.method: expected one of \"project\", \"closest\", \"pca-plane\", \"planar-web\" or \"file\", got "
      "\"random\""},
     {"init_file_missing", [](J& j) { j["init"]["method"] = "file"; },
      "init.file: expected a web.json file for init.method \"file\", got nothing"},
