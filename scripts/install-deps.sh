@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs hexweb's build and test dependencies from Debian 12 packages (OpenBLAS is the
-# BLAS behind CHOLMOD's supernodal factorization: several times faster than the reference BLAS). Idempotent:
-# packages already present are skipped, so a second run costs a few seconds.
+# Installs hexweb's build and test dependencies from Debian 12 packages (OpenBLAS is the BLAS
+# behind CHOLMOD's supernodal factorization, several times faster than the reference BLAS;
+# Chromium runs the report.html tests), then the pinned npm packages of report.html.
+# Idempotent: what is present is skipped, so a second run costs a few seconds.
 #   scripts/install-deps.sh            everything, FreeCAD included (needed by the FreeCAD tests)
 #   scripts/install-deps.sh --no-freecad   build dependencies only
 set -euo pipefail
@@ -12,6 +13,8 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libopenblas0-pthread
       nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev chromium chromium-driver)
 [[ "${1:-}" == "--no-freecad" ]] || pkgs+=(freecad)
+# npm fetches three.js for report.html (install-viewer-deps.sh); Debian's when there is none.
+command -v npm >/dev/null 2>&1 || pkgs+=(nodejs npm)
 
 missing=()
 for p in "${pkgs[@]}"; do
