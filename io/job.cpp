@@ -1,7 +1,5 @@
 #include "io/job.h"
 
-#include "io/cad/export_options.h"
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -10,6 +8,7 @@
 #include <limits>
 #include <numeric>
 
+#include "io/cad/export_options.h"
 #include "io/json_reader.h"
 
 namespace hexweb::io {
@@ -336,8 +335,8 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (const auto t = sol->find("targets")) {
     t->requireObject({"max_kappa_g", "planarity", "circularity", "fairness_ii", "fairness_iii",
                       "proximity", "boundary"});
-    for (const char* f : {"max_kappa_g", "planarity", "circularity", "fairness_ii",
-                          "fairness_iii", "proximity", "boundary"})
+    for (const char* f : {"max_kappa_g", "planarity", "circularity", "fairness_ii", "fairness_iii",
+                          "proximity", "boundary"})
       if (const auto v = t->find(f)) s.targets.emplace_back(f, v->toPositive());
   }
 }

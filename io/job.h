@@ -90,8 +90,8 @@ struct ProfileSpec {
 };
 
 struct ExportSpec {
-  bool present = false;       // the job has an "export" block
-  std::string block;          // that block as JSON text (io::cad::parseExportOptions reads it)
+  bool present = false;  // the job has an "export" block
+  std::string block;     // that block as JSON text (io::cad::parseExportOptions reads it)
   bool step = false;
   bool iges = false;
   std::optional<ProfileSpec> profiles;

@@ -32,14 +32,22 @@ struct Sample {
 Sample runOnce(const app::LoadedJob& lj) {
   const auto t0 = std::chrono::steady_clock::now();
   const app::RunResult r = app::runJob(lj, {});
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& s = r.summary;
   auto rel = [](const analysis::Figure& f) { return f.applies() ? *f.relative() : NAN; };
-  return {wall,          s.timeTotal,   s.timeUpdate,      s.timeEvaluate,
-          s.timeAssemble, s.timeAnalyze, s.timeFactorize,   s.timeSolve,
-          s.iterations,  r.quality.numVertices, rel(r.quality.planarity),
-          rel(r.quality.fairnessIII), rel(r.quality.proximity)};
+  return {wall,
+          s.timeTotal,
+          s.timeUpdate,
+          s.timeEvaluate,
+          s.timeAssemble,
+          s.timeAnalyze,
+          s.timeFactorize,
+          s.timeSolve,
+          s.iterations,
+          r.quality.numVertices,
+          rel(r.quality.planarity),
+          rel(r.quality.fairnessIII),
+          rel(r.quality.proximity)};
 }
 
 }  // namespace
@@ -77,17 +85,19 @@ int main(int argc, char** argv) {
     const Sample& last = runs.back();
     std::printf("fig06: %d vertices, %d iterations, %d repeats\n", last.vertices, last.iterations,
                 repeat);
-    std::printf("  median wall (init + solve + quality) %.3f s, solve %.3f s\n",
-                med(&Sample::wall), med(&Sample::solve));
-    std::printf("  median split: update (closest points) %.3f, evaluate %.3f, assemble %.3f, "
-                "analyze %.3f, factorize %.3f, solve %.3f s\n",
-                med(&Sample::update), med(&Sample::evaluate), med(&Sample::assemble),
-                med(&Sample::analyze), med(&Sample::factorize), med(&Sample::tsolve));
+    std::printf("  median wall (init + solve + quality) %.3f s, solve %.3f s\n", med(&Sample::wall),
+                med(&Sample::solve));
+    std::printf(
+        "  median split: update (closest points) %.3f, evaluate %.3f, assemble %.3f, "
+        "analyze %.3f, factorize %.3f, solve %.3f s\n",
+        med(&Sample::update), med(&Sample::evaluate), med(&Sample::assemble), med(&Sample::analyze),
+        med(&Sample::factorize), med(&Sample::tsolve));
     std::printf("  quality (relative): planarity %.4g, fairness III %.4g, proximity %.4g\n",
                 last.planarity, last.fairness, last.proximity);
     if (!scaling.empty()) {
-      std::printf("scaling (median of 3 runs of 5 iterations, no targets; time per iteration = "
-                  "solve time incl. analysis / iterations):\n");
+      std::printf(
+          "scaling (median of 3 runs of 5 iterations, no targets; time per iteration = "
+          "solve time incl. analysis / iterations):\n");
       std::vector<double> lx, ly;
       // Fixed work per size: no quality targets, a few iterations.
       lj.job.solver.targets.clear();

@@ -5,11 +5,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/hexweb/planar_commands.h"
 #include "apps/hexweb/run_job.h"
 #include "io/report.h"
 #include "io/web_io.h"
-
-#include "apps/hexweb/planar_commands.h"
 
 namespace hexweb::app {
 
@@ -43,8 +42,8 @@ int cmdRun(const std::string& jobFile, const std::string& outDir, const CommonFl
   writeRunOutputs(lj, r, outDir);
   if (!flags.quiet) {
     std::fprintf(stderr, "hexweb: %s after %d iterations in %.3f s; %d vertices\n",
-                 solve::toString(r.summary.termination), r.summary.iterations,
-                 r.summary.timeTotal, r.quality.numVertices);
+                 solve::toString(r.summary.termination), r.summary.iterations, r.summary.timeTotal,
+                 r.quality.numVertices);
     printFigures(r.quality);
     std::fprintf(stderr, "hexweb: wrote %s\n", outDir.c_str());
   }

@@ -1,16 +1,15 @@
 // hexweb command line (ARCHITECTURE.md "Command line"): run, check, dof, planar, deform.
 // Exit 0 on success, 2 on bad input (message on stderr, nothing written), 1 on internal failure.
+#include <CLI/CLI.hpp>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
-
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
-#include <string>
-#include <vector>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "apps/hexweb/commands.h"
 #include "apps/hexweb/export_command.h"
@@ -46,7 +45,8 @@ int main(int argc, char** argv) {
   dof->add_option("JOB", jobFile, "job file")->required();
   addCommon(dof);
 
-  CLI::App* planar = app.add_subcommand("planar", "sample a continuous planar web (hexweb-planar/1)");
+  CLI::App* planar =
+      app.add_subcommand("planar", "sample a continuous planar web (hexweb-planar/1)");
   planar->add_option("FILE", inputFile, "planar web file")->required();
   planar->add_option("-o,--output", outDir, "output folder")->required();
   addCommon(planar);

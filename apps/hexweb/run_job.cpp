@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "io/cad/export.h"
@@ -464,8 +464,8 @@ void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesys
   out.add("web.obj", io::webToObj(r.web));
   out.add("quality.json",
           io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof, lj.job.name));
-  out.add("report.html", io::reportHtml(r.web, r.quality, lj.surface.get(), lj.boundary.get(),
-                                        lj.job.name));
+  out.add("report.html",
+          io::reportHtml(r.web, r.quality, lj.surface.get(), lj.boundary.get(), lj.job.name));
   out.add("report.md", io::reportMarkdown(r.quality, &r.initialQuality, &r.summary, &r.dof,
                                           lj.job.name, lj.job.file.filename().string()));
   out.commit();

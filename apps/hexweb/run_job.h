@@ -19,7 +19,7 @@ namespace hexweb::app {
 // A job with its reference geometry loaded.
 struct LoadedJob {
   io::JobSpec job;
-  std::unique_ptr<reference::Surface> surface;        // null for a boundary-only job
+  std::unique_ptr<reference::Surface> surface;         // null for a boundary-only job
   std::unique_ptr<reference::BoundaryCurve> boundary;  // null without boundary
   double loadSeconds = 0.0;
 };

@@ -503,7 +503,8 @@ void renderThumbnails(const fs::path& outDir, const std::vector<Row>& rows, bool
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   const fs::path renderer = self.parent_path() / "hexweb-render";
   if (ec || !fs::is_regular_file(renderer, ec)) {
-    if (!quiet) std::fprintf(stderr, "hexweb variants: no hexweb-render beside hexweb: no thumbnails\n");
+    if (!quiet)
+      std::fprintf(stderr, "hexweb variants: no hexweb-render beside hexweb: no thumbnails\n");
     return;
   }
   for (const Row& r : rows) {

@@ -167,8 +167,8 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
   q.fairnessIII.name = "fairness_iii";
   q.proximity.name = "proximity";
   q.boundary.name = "boundary";
-  for (Figure* f : {&q.planarity, &q.circularity, &q.fairnessII, &q.fairnessIII, &q.proximity,
-                    &q.boundary})
+  for (Figure* f :
+       {&q.planarity, &q.circularity, &q.fairnessII, &q.fairnessIII, &q.proximity, &q.boundary})
     f->scale = 1.0 / D;
 
   double edgeSum = 0.0;
@@ -188,7 +188,8 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
       const int n = static_cast<int>(pl.vertices.size());
       const auto at = [&](int s) { return V.row(pl.vertices[((s % n) + n) % n]).transpose(); };
       if (fair2 || fair3) {
-        const int stencils2 = pl.closed ? n : n - 2, stencils3 = pl.closed ? (n >= 4 ? n : 0) : n - 3;
+        const int stencils2 = pl.closed ? n : n - 2,
+                  stencils3 = pl.closed ? (n >= 4 ? n : 0) : n - 3;
         if (fair2)
           for (int s = 0; s < stencils2; ++s)
             raise(q.fairnessII, r - 1, (at(s) - 2.0 * at(s + 1) + at(s + 2)).norm());
@@ -223,9 +224,9 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
   }
   if (request.boundary && !L.boundaryLoops().empty()) {
     // The web boundary: the longest boundary loop (the outer one on a disk).
-    const auto& loop = *std::max_element(
-        L.boundaryLoops().begin(), L.boundaryLoops().end(),
-        [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const auto& loop =
+        *std::max_element(L.boundaryLoops().begin(), L.boundaryLoops().end(),
+                          [](const auto& a, const auto& b) { return a.size() < b.size(); });
     const auto samples = request.boundary->sampleUniform(request.boundarySamples);
     double m = 0.0;
     for (const auto& x : samples) {

@@ -15,11 +15,11 @@ namespace hexweb::analysis {
 
 // One column: per family (absent where it does not apply) and the max over families.
 struct Figure {
-  std::string name;                          // "planarity", "fairness_iii", ...
+  std::string name;                             // "planarity", "fairness_iii", ...
   std::array<std::optional<double>, 3> family;  // absolute, per family 1..3
-  std::optional<double> overall;             // absolute, max over families / global
-  std::optional<double> relative() const;    // filled by QualityReport
-  double scale = 1.0;                        // relative = absolute · scale
+  std::optional<double> overall;                // absolute, max over families / global
+  std::optional<double> relative() const;       // filled by QualityReport
+  double scale = 1.0;                           // relative = absolute · scale
   bool applies() const { return overall.has_value(); }
 };
 
@@ -28,13 +28,13 @@ struct QualityReport {
   int numTriangles = 0;
   double bboxDiagonal = 0.0;
   double meanEdge = 0.0;
-  Figure kappaG;        // max κg of polylines asked to be geodesic
-  Figure planarity;     // planar, horizontal and vertical polylines (see definitions)
+  Figure kappaG;     // max κg of polylines asked to be geodesic
+  Figure planarity;  // planar, horizontal and vertical polylines (see definitions)
   Figure circularity;
-  Figure fairnessII;    // of faired families of order 2
-  Figure fairnessIII;   // of faired families of order 3
-  Figure proximity;     // max distance of web vertices to the reference
-  Figure boundary;      // max distance of boundary-curve samples to the web boundary
+  Figure fairnessII;   // of faired families of order 2
+  Figure fairnessIII;  // of faired families of order 3
+  Figure proximity;    // max distance of web vertices to the reference
+  Figure boundary;     // max distance of boundary-curve samples to the web boundary
   std::vector<const Figure*> figures() const {
     return {&kappaG, &planarity, &circularity, &fairnessII, &fairnessIII, &proximity, &boundary};
   }

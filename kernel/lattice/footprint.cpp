@@ -60,14 +60,18 @@ std::vector<IJ> largestPiece(const std::vector<IJ>& pts) {
   if (T.empty()) return {};
   std::vector<int> parent(T.size());
   std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> root = [&](int a) { return parent[a] == a ? a : parent[a] = root(parent[a]); };
+  std::function<int(int)> root = [&](int a) {
+    return parent[a] == a ? a : parent[a] = root(parent[a]);
+  };
   std::map<std::pair<int, int>, int> edgeTri;
   for (size_t t = 0; t < T.size(); ++t)
     for (int k = 0; k < 3; ++k) {
       const auto e = std::minmax(T[t][k], T[t][(k + 1) % 3]);
       const auto it = edgeTri.find(e);
-      if (it == edgeTri.end()) edgeTri[e] = static_cast<int>(t);
-      else parent[root(static_cast<int>(t))] = root(it->second);
+      if (it == edgeTri.end())
+        edgeTri[e] = static_cast<int>(t);
+      else
+        parent[root(static_cast<int>(t))] = root(it->second);
     }
   std::map<int, int> size;
   for (size_t t = 0; t < T.size(); ++t) ++size[root(static_cast<int>(t))];

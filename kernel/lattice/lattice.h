@@ -19,16 +19,16 @@ struct IJ {
 // ordered by i; family 3: i+j const, ordered by i (paper eq. 1). A lattice line interrupted by
 // a gap in the domain gives several polylines with the same index and consecutive `part`s.
 struct Polyline {
-  int family = 1;               // 1, 2 or 3
-  int index = 0;                // i, j or i+j (mod period on a cylinder)
-  int part = 0;                 // piece of the lattice line, in order
-  std::vector<int> vertices;    // vertex ids in order
-  bool closed = false;          // only L1 on a cylinder
+  int family = 1;             // 1, 2 or 3
+  int index = 0;              // i, j or i+j (mod period on a cylinder)
+  int part = 0;               // piece of the lattice line, in order
+  std::vector<int> vertices;  // vertex ids in order
+  bool closed = false;        // only L1 on a cylinder
 };
 
 // Step in (i,j) along the edge e_r of a 6-ring, r = 1..6: e_r and e_{r+3} lie in E_r and the
 // six are in cyclic order around the vertex (ARCHITECTURE.md, Kernel conventions).
-constexpr std::array<IJ, 6> kRingSteps = {IJ{0, 1}, IJ{1, 0}, IJ{1, -1},
+constexpr std::array<IJ, 6> kRingSteps = {IJ{0, 1},  IJ{1, 0},  IJ{1, -1},
                                           IJ{0, -1}, IJ{-1, 0}, IJ{-1, 1}};
 
 class Lattice {

@@ -1,7 +1,5 @@
 #include "kernel/solve/levenberg_marquardt.h"
 
-#include "kernel/solve/sparse_cholesky.h"
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -9,11 +7,13 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <limits>
 #include <sstream>
+
+#include "kernel/solve/sparse_cholesky.h"
 
 namespace hexweb::solve {
 
@@ -185,7 +185,11 @@ class StepSolver {
  public:
   StepSolver(const Eigen::SparseMatrix<double>& H, int numVertexVars, bool pcg, double tolerance,
              int maxIterations)
-      : H_(H), nv_(numVertexVars), pcg_(pcg), tolerance_(tolerance), maxIterations_(maxIterations) {}
+      : H_(H),
+        nv_(numVertexVars),
+        pcg_(pcg),
+        tolerance_(tolerance),
+        maxIterations_(maxIterations) {}
 
   bool analyze() {
     if (!pcg_) return direct_.analyze(H_);
@@ -205,8 +209,8 @@ class StepSolver {
   }
 
   // Hmu: H + μD in H's pattern. Returns false when the matrix is not positive definite.
-  bool solve(const Eigen::SparseMatrix<double>& Hmu, const Eigen::VectorXd& b,
-             Eigen::VectorXd& x, Summary& s) {
+  bool solve(const Eigen::SparseMatrix<double>& Hmu, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+             Summary& s) {
     auto t = Clock::now();
     auto lap = [&](double& bucket) {
       const auto now = Clock::now();
@@ -289,12 +293,18 @@ double total(const std::vector<double>& e) {
 
 const char* toString(Termination t) {
   switch (t) {
-    case Termination::Converged: return "converged";
-    case Termination::MaxIterations: return "max-iterations";
-    case Termination::TimeLimit: return "time-limit";
-    case Termination::NoProgress: return "no-progress";
-    case Termination::UserStopped: return "user-stopped";
-    case Termination::Failure: return "failure";
+    case Termination::Converged:
+      return "converged";
+    case Termination::MaxIterations:
+      return "max-iterations";
+    case Termination::TimeLimit:
+      return "time-limit";
+    case Termination::NoProgress:
+      return "no-progress";
+    case Termination::UserStopped:
+      return "user-stopped";
+    case Termination::Failure:
+      return "failure";
   }
   return "?";
 }

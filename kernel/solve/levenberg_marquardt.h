@@ -64,7 +64,7 @@ struct IterationInfo {
 struct Summary {
   Termination termination = Termination::Failure;
   std::string message;
-  int iterations = 0;           // Gauss-Newton iterations (factorizations)
+  int iterations = 0;  // Gauss-Newton iterations (factorizations)
   int acceptedSteps = 0;
   double initialEnergy = 0.0;
   double finalEnergy = 0.0;
@@ -72,12 +72,12 @@ struct Summary {
   std::vector<double> initialTermEnergies;
   std::vector<double> finalTermEnergies;
   // Seconds per phase.
-  double timeUpdate = 0.0;      // closest points (ICP) and other term updates
-  double timeEvaluate = 0.0;    // residuals and Jacobian blocks
-  double timeAssemble = 0.0;    // JᵀJ and Jᵀr
-  double timeAnalyze = 0.0;     // CHOLMOD symbolic analysis
-  double timeFactorize = 0.0;   // CHOLMOD numeric factorization (of the preconditioner for pcg)
-  double timeSolve = 0.0;       // triangular solves, conjugate gradients
+  double timeUpdate = 0.0;     // closest points (ICP) and other term updates
+  double timeEvaluate = 0.0;   // residuals and Jacobian blocks
+  double timeAssemble = 0.0;   // JᵀJ and Jᵀr
+  double timeAnalyze = 0.0;    // CHOLMOD symbolic analysis
+  double timeFactorize = 0.0;  // CHOLMOD numeric factorization (of the preconditioner for pcg)
+  double timeSolve = 0.0;      // triangular solves, conjugate gradients
   double timeTotal = 0.0;
   int numVariables = 0;
   int numResiduals = 0;

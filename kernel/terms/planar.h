@@ -33,8 +33,8 @@ class PlanarTerm : public solve::Term {
 
  private:
   PlaneKind kind_;
-  int numVars_ = 4;             // per plane: n (3) u, or n1 n2 u, or u
-  std::vector<int> planeVar_;   // first variable of each plane
+  int numVars_ = 4;            // per plane: n (3) u, or n1 n2 u, or u
+  std::vector<int> planeVar_;  // first variable of each plane
   int numVertexBlocks_ = 0;
   double scale_ = 1.0;
   std::string name_;

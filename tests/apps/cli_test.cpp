@@ -80,15 +80,18 @@ void writeWaveObj(const fs::path& p, int n = 40, double size = 20.0) {
     }
   for (int i = 0; i + 1 < n; ++i)
     for (int j = 0; j + 1 < n; ++j) {
-      const int a = i * n + j + 1, b = (i + 1) * n + j + 1, c = i * n + j + 2, d = (i + 1) * n + j + 2;
+      const int a = i * n + j + 1, b = (i + 1) * n + j + 1, c = i * n + j + 2,
+                d = (i + 1) * n + j + 2;
       o << "f " << a << " " << b << " " << c << "\nf " << b << " " << d << " " << c << "\n";
     }
 }
 
 std::string planarJob(const std::string& surface, int vertices) {
   return R"({ "format": "hexweb-job/1", "name": "cli-planar", "units": "m",
-    "reference": { "surface": ")" + surface + R"(" },
-    "lattice": { "domain": "footprint", "vertices": )" + std::to_string(vertices) + R"( },
+    "reference": { "surface": ")" +
+         surface + R"(" },
+    "lattice": { "domain": "footprint", "vertices": )" +
+         std::to_string(vertices) + R"( },
     "properties": [ { "family": 1, "property": "planar", "weight": 9 },
                     { "family": 2, "property": "planar", "weight": 9 },
                     { "family": 3, "property": "planar", "weight": 9 } ],
@@ -161,9 +164,9 @@ double maxDistanceToObj(const std::vector<Eigen::Vector3d>& pts, const fs::path&
       // Inside test by barycentric signs.
       const double s1 = (b - a).cross(q - a).dot(n), s2 = (c - b).cross(q - b).dot(n),
                    s3 = (a - c).cross(q - c).dot(n);
-      double d = (s1 >= 0 && s2 >= 0 && s3 >= 0) ? std::abs(n.dot(p - a))
-                                                 : std::min({segDist(p, a, b), segDist(p, b, c),
-                                                             segDist(p, c, a)});
+      double d = (s1 >= 0 && s2 >= 0 && s3 >= 0)
+                     ? std::abs(n.dot(p - a))
+                     : std::min({segDist(p, a, b), segDist(p, b, c), segDist(p, c, a)});
       best = std::min(best, d);
     }
     worst = std::max(worst, best);
@@ -188,13 +191,13 @@ TEST(Cli, RunSmallJobWritesOutputsAndFiguresAgree) {
   TempDir d;
   writeWaveObj(d / "wave.obj");
   write(d / "job.json", planarJob("wave.obj", 900));
-  const Result r = runHexweb((d / "job.json").string() + " -o " + (d / "out").string() +
-                             " --json --quiet");
+  const Result r =
+      runHexweb((d / "job.json").string() + " -o " + (d / "out").string() + " --json --quiet");
   // `run` is the subcommand; the line above deliberately omits it and must fail cleanly.
   EXPECT_EQ(r.code, 2);
   EXPECT_FALSE(fs::exists(d / "out"));
-  const Result ok = runHexweb("run " + (d / "job.json").string() + " -o " +
-                              (d / "out").string() + " --json --quiet");
+  const Result ok = runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() +
+                              " --json --quiet");
   ASSERT_EQ(ok.code, 0) << ok.err;
   EXPECT_TRUE(ok.err.empty()) << "--quiet printed: " << ok.err;
   for (const char* f : {"web.json", "web.obj", "quality.json", "report.md"})
@@ -308,8 +311,8 @@ TEST_P(NewSurfaces, PlanarWebMeetsFig11Row46) {
   const fs::path surface = kModels / "surfaces" / GetParam();
   ASSERT_TRUE(fs::exists(surface)) << surface;
   write(d / "job.json", planarJob(surface.string(), 1500));
-  const Result r = runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() +
-                             " --quiet");
+  const Result r =
+      runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const json q = readJson(d / "out" / "quality.json");
   const json web = readJson(d / "out" / "web.json");
@@ -341,8 +344,7 @@ TEST_P(NewSurfaces, PlanarWebMeetsFig11Row46) {
     const Eigen::Vector3d n(pl["plane"]["n"][0], pl["plane"]["n"][1], pl["plane"]["n"][2]);
     const double dd = pl["plane"]["d"];
     EXPECT_NEAR(n.norm(), 1.0, 1e-9);
-    for (int id : pl["vertices"])
-      EXPECT_LE(std::abs(n.dot(rc.V[id]) - dd), 0.009 * rc.diagonal);
+    for (int id : pl["vertices"]) EXPECT_LE(std::abs(n.dot(rc.V[id]) - dd), 0.009 * rc.diagonal);
   }
   EXPECT_GT(withPlane, 30);
 }
@@ -379,11 +381,12 @@ TEST(Cli, WebThroughBoundaryCurveBothVariants) {
       "properties": [ { "family": 1, "property": "planar", "weight": 1 },
                       { "family": 2, "property": "planar", "weight": 1 } ],
       "fairing": [ { "family": [1, 2, 3], "order": 2, "weight": 1 } ],
-      "boundary": { "mode": ")" + std::string(mode) + R"(", "weight": 10 } })";
+      "boundary": { "mode": ")" +
+                            std::string(mode) + R"(", "weight": 10 } })";
     write(d / "job.json", job);
     const fs::path out = d / (std::string("out_") + mode);
-    const Result r = runHexweb("run " + (d / "job.json").string() + " -o " + out.string() +
-                               " --quiet");
+    const Result r =
+        runHexweb("run " + (d / "job.json").string() + " -o " + out.string() + " --quiet");
     ASSERT_EQ(r.code, 0) << mode << ": " << r.err;
     const json q = readJson(out / "quality.json");
     const json web = readJson(out / "web.json");
@@ -434,8 +437,8 @@ TEST(Cli, ReferenceToWebProximity) {
   job.replace(job.find("\"web-to-reference\""), std::string("\"web-to-reference\"").size(),
               "\"reference-to-web\", \"samples\": 3000");
   write(d / "job.json", job);
-  const Result r = runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() +
-                             " --quiet");
+  const Result r =
+      runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const json q = readJson(d / "out" / "quality.json");
   const Recomputed rc = recompute(readJson(d / "out" / "web.json"));
@@ -454,8 +457,8 @@ TEST(Cli, PlanarizesANonTrivialStart) {
   std::string job = planarJob((kModels / "surfaces" / "tower_top.step").string(), 2000);
   job.insert(job.find("\"lattice\""), "\"init\": { \"method\": \"closest\" }, ");
   write(d / "job.json", job);
-  const Result r = runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() +
-                             " --quiet");
+  const Result r =
+      runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const json q = readJson(d / "out" / "quality.json");
   const auto& f = q["figures"];

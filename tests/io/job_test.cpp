@@ -283,8 +283,7 @@ const BadJob kBadJobs[] = {
      "key \"vertex\""},
     {"unknown_property_key", [](J& j) { j["properties"][1]["familly"] = 3; },
      "properties[1].familly: expected one of the keys family, property"},
-    {"unknown_export_key", [](J& j) { j["export"]["colour"] = true; },
-     "export.colour: "},
+    {"unknown_export_key", [](J& j) { j["export"]["colour"] = true; }, "export.colour: "},
     {"family_out_of_range", [](J& j) { j["properties"][1]["family"] = 4; },
      "properties[1].family: expected 1, 2 or 3, got 4"},
     {"family_string", [](J& j) { j["properties"][0]["family"] = "1"; },
@@ -394,7 +393,8 @@ const BadJob kBadJobs[] = {
     {"boundary_mode", [](J& j) { j["boundary"]["mode"] = "nearest"; },
      "boundary.mode: expected one of \"closest\" or \"tangent\", got \"nearest\""},
     {"init_method", [](J& j) { j["init"]["method"] = "random"; },
-     "init.method: expected one of \"project\", \"closest\", \"pca-plane\", \"planar-web\" or \"file\", got "
+     "init.method: expected one of \"project\", \"closest\", \"pca-plane\", \"planar-web\" or "
+     "\"file\", got "
      "\"random\""},
     {"init_file_missing", [](J& j) { j["init"]["method"] = "file"; },
      "init.file: expected a web.json file for init.method \"file\", got nothing"},

@@ -47,8 +47,8 @@ TEST(Dof, ThreeGeodesicFamiliesLeaveBoundaryCoordinates) {
 // planar families leave at least 3 d.o.f. per plane.
 TEST(Dof, PlanarFamilies) {
   const auto L = lattice::Lattice::hexagon(9);
-  const auto d = analysis::countDof(
-      L, {{1, "planar", 1, 0}, {2, "planar", 1, 0}, {3, "planar", 1, 0}});
+  const auto d =
+      analysis::countDof(L, {{1, "planar", 1, 0}, {2, "planar", 1, 0}, {3, "planar", 1, 0}});
   long expected = 0, planes = 0;
   for (int r = 1; r <= 3; ++r)
     for (const auto& pl : L.polylines(r))

@@ -13,8 +13,7 @@ namespace {
 void expectFamiliesPartitionEdges(const Lattice& L) {
   std::set<std::pair<int, int>> meshEdges;
   for (const auto& t : L.triangles())
-    for (int k = 0; k < 3; ++k)
-      meshEdges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+    for (int k = 0; k < 3; ++k) meshEdges.insert(std::minmax(t[k], t[(k + 1) % 3]));
   std::map<std::pair<int, int>, int> seen;
   for (int r = 1; r <= 3; ++r)
     for (const auto& e : L.edges(r)) seen[std::minmax(e[0], e[1])] += 1;
@@ -62,9 +61,9 @@ TEST(Lattice, PolylineOrderFollowsPaperEq1) {
       for (size_t k = 0; k + 1 < pl.vertices.size(); ++k) {
         const auto a = L.ij(pl.vertices[k]), b = L.ij(pl.vertices[k + 1]);
         const hexweb::lattice::IJ step = {b.i - a.i, b.j - a.j};
-        const hexweb::lattice::IJ expected = r == 1 ? hexweb::lattice::IJ{0, 1}
-                                           : r == 2 ? hexweb::lattice::IJ{1, 0}
-                                                    : hexweb::lattice::IJ{1, -1};
+        const hexweb::lattice::IJ expected = r == 1   ? hexweb::lattice::IJ{0, 1}
+                                             : r == 2 ? hexweb::lattice::IJ{1, 0}
+                                                      : hexweb::lattice::IJ{1, -1};
         EXPECT_EQ(step, expected);
       }
       const auto p = L.ij(pl.vertices[0]);

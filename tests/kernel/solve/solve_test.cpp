@@ -81,7 +81,8 @@ TEST(Solve, QuadraticMatchesDenseNormalEquations) {
   ASSERT_TRUE(s.usable()) << s.message;
   // The quadratic may have a null space (affine motions of the polyline not pinned): compare
   // energies, which are unique, and the solution where H is definite.
-  const double eExpected = 3 * (A * expected).squaredNorm() + 0.7 * (B * expected - t).squaredNorm();
+  const double eExpected =
+      3 * (A * expected).squaredNorm() + 0.7 * (B * expected - t).squaredNorm();
   EXPECT_NEAR(s.finalEnergy, eExpected, 1e-10 * std::max(1.0, eExpected));
 }
 

@@ -85,8 +85,8 @@ TEST(Terms, FairingOnClosedPolylinesWraps) {
 
 TEST(Terms, PlanarJacobianAllKinds) {
   const auto L = lattice::Lattice::hexagon(6);
-  for (auto kind : {terms::PlaneKind::Free, terms::PlaneKind::Vertical,
-                    terms::PlaneKind::Horizontal}) {
+  for (auto kind :
+       {terms::PlaneKind::Free, terms::PlaneKind::Vertical, terms::PlaneKind::Horizontal}) {
     solve::Problem pb = randomProblem(L, 5);
     terms::PlanarTerm t(pb, all(L, 2), kind, 1.3, "planar");
     EXPECT_LT(test::maxJacobianError(t, randomized(pb.x(), 6, 0.2)), 1e-7);
@@ -101,8 +101,8 @@ TEST(Terms, PlanarInitializationIsExactForPlanarPolylines) {
     V.row(v) << b, 0.3 * b * b, 2.0 * a;  // L1(i) lies in the plane z = 2i
   }
   solve::Problem pb(V);
-  auto& t = static_cast<terms::PlanarTerm&>(pb.addTerm(std::make_unique<terms::PlanarTerm>(
-      pb, all(L, 1), terms::PlaneKind::Free, 1.0, "planar")));
+  auto& t = static_cast<terms::PlanarTerm&>(pb.addTerm(
+      std::make_unique<terms::PlanarTerm>(pb, all(L, 1), terms::PlaneKind::Free, 1.0, "planar")));
   EXPECT_NEAR(pb.termEnergies(pb.x())[0], 0.0, 1e-20);
   for (int k = 0; k < t.numPlanes(); ++k)
     EXPECT_NEAR(std::abs(t.plane(k, pb.x().data()).n.z()), 1.0, 1e-12);
