@@ -39,7 +39,10 @@ std::string cell(const analysis::Figure& f, bool relative) {
   return num(relative ? *f.relative() : *f.overall);
 }
 
-const char* label(const std::string& name) {
+
+}  // namespace
+
+const char* figureLabel(const std::string& name) {
   if (name == "max_kappa_g") return "max κg";
   if (name == "planarity") return "m_planar";
   if (name == "circularity") return "m_circular";
@@ -49,8 +52,6 @@ const char* label(const std::string& name) {
   if (name == "boundary") return "m_bdry";
   return name.c_str();
 }
-
-}  // namespace
 
 std::string qualityToJson(const analysis::QualityReport& q, const analysis::QualityReport* initial,
                           const solve::Summary* summary, const analysis::DofCount* dof,
@@ -134,7 +135,7 @@ std::string reportMarkdown(const analysis::QualityReport& q, const analysis::Qua
   o << "\n|---|---|---|---|---|---|" << (initial ? "---|" : "") << "\n";
   for (const analysis::Figure* f : q.figures()) {
     if (!f->applies()) continue;
-    o << "| " << label(f->name) << " | " << cell(*f, true) << " | " << cell(*f, false);
+    o << "| " << figureLabel(f->name) << " | " << cell(*f, true) << " | " << cell(*f, false);
     for (int r = 0; r < 3; ++r) o << " | " << (f->family[r] ? num(*f->family[r] * f->scale) : "–");
     if (initial) {
       for (const analysis::Figure* g : initial->figures())

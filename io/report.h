@@ -18,5 +18,7 @@ std::string reportMarkdown(const analysis::QualityReport& q, const analysis::Qua
                            const solve::Summary* summary, const analysis::DofCount* dof,
                            const std::string& jobName, const std::string& jobFile);
 std::string dofText(const analysis::DofCount& dof);
+// The paper's column name of a quality figure (Fig. 11): "planarity" -> "m_planar".
+const char* figureLabel(const std::string& name);
 
 }  // namespace hexweb::io

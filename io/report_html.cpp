@@ -1,5 +1,7 @@
 #include "io/report_html.h"
 
+#include "io/report.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -80,17 +82,6 @@ void replaceOnce(std::string& s, const std::string& key, const std::string& valu
   if (at == std::string::npos)
     throw std::logic_error("report.html template: placeholder " + key + " missing");
   s.replace(at, key.size(), value);
-}
-
-const char* tableLabel(const std::string& name) {
-  if (name == "max_kappa_g") return "max κg";
-  if (name == "planarity") return "m_planar";
-  if (name == "circularity") return "m_circular";
-  if (name == "fairness_ii") return "m_fair,II";
-  if (name == "fairness_iii") return "m_fair,III";
-  if (name == "proximity") return "m_prox";
-  if (name == "boundary") return "m_bdry";
-  return name.c_str();
 }
 
 }  // namespace
@@ -254,7 +245,7 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
     json fam = json::array();
     for (int r = 0; r < 3; ++r) fam.push_back(f->family[r] ? json(*f->family[r]) : json(nullptr));
     rows.push_back({{"key", f->name},
-                    {"label", tableLabel(f->name)},
+                    {"label", figureLabel(f->name)},
                     {"absolute", *f->overall},
                     {"relative", *f->relative()},
                     {"family", fam}});
