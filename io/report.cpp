@@ -39,7 +39,6 @@ std::string cell(const analysis::Figure& f, bool relative) {
   return num(relative ? *f.relative() : *f.overall);
 }
 
-
 }  // namespace
 
 const char* figureLabel(const std::string& name) {

@@ -1,13 +1,12 @@
 #include "io/report_html.h"
 
-#include "io/report.h"
-
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "io/report.h"
 #include "io/viewer/viewer_assets.h"
 
 namespace hexweb::io {

@@ -3,20 +3,11 @@
 # on the bundled saddle, run with -j 1 and with -j 2 from scratch; prints the wall times and the
 # speed-up (target >= 1.8x on a 2-core machine) and checks that both give the same figures.
 # Fastest of BENCH_REPS (default 3) alternating repetitions.
-#   bench_variants.sh HEXWEB [VARIANTS_CLI]
-# HEXWEB is the hexweb binary; VARIANTS_CLI, when given, runs the sweep instead of
-# `HEXWEB variants` (the test driver tests/apps/variants/hexweb_variants_cli).
+#   bench_variants.sh HEXWEB
 set -euo pipefail
-hexweb=$(readlink -f "${1:?usage: bench_variants.sh HEXWEB [VARIANTS_CLI]}")
-cli=${2:-}
+hexweb=$(readlink -f "${1:?usage: bench_variants.sh HEXWEB}")
+cli=$hexweb
 src=$(cd "$(dirname "$0")/../.." && pwd)
-if [[ -z "$cli" ]] || [[ ! -x "$cli" ]]; then
-  if ! "$hexweb" --help 2>&1 | grep -q variants; then
-    echo "bench_variants: $hexweb has no variants command; pass the test driver" >&2
-    exit 1
-  fi
-  cli=$hexweb
-fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/hexweb-bench-variants.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cat >"$work/job.json" <<JOB

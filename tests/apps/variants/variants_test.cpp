@@ -27,7 +27,7 @@ using nlohmann::json;
 
 const fs::path kSource = HEXWEB_SOURCE_DIR;
 const fs::path kHexweb = fs::path(HEXWEB_BINARY_DIR) / "bin" / "hexweb";
-const fs::path kCli = HEXWEB_VARIANTS_CLI;
+const fs::path kCli = kHexweb;  // `hexweb variants`
 const fs::path kBaseJob = kSource / "tests/apps/variants/data/saddle_job.json";
 
 std::string readFile(const fs::path& p) {
