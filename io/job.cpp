@@ -94,7 +94,7 @@ void readLattice(const JsonNode& root, JobSpec& job) {
     lat->fail(
         "no lattice block with init.method \"" + method + "\" (the lattice comes from init.file)",
         "a lattice block");
-  lat->requireObject({"domain", "vertices", "edge", "size", "spacing"});
+  lat->requireObject({"domain", "vertices", "edge", "size", "spacing", "margin"});
   LatticeSpec& l = job.lattice;
   if (const auto d = lat->find("domain")) l.domain = d->toChoice(kDomains);
 
@@ -114,8 +114,16 @@ void readLattice(const JsonNode& root, JobSpec& job) {
       lat->failMissing("vertices", "lattice.vertices or lattice.edge for domain \"footprint\"");
     if (vertices) l.vertices = vertices->toInt(7, kMaxVertices);
     if (edge) l.edge = edge->toPositive();
+    if (const auto m = lat->find("margin")) {
+      l.margin = m->toFinite();
+      if (l.margin < 0.0 || l.margin > 1000.0)
+        m->fail("a number of edge lengths in [0, 1000]", describeJson(m->json()));
+    }
     return;
   }
+  if (const auto m = lat->find("margin"))
+    m->fail("no margin for domain \"" + l.domain + "\" (it is for \"footprint\")",
+            describeJson(m->json()));
 
   // Fixed-size domains: size has a shape per domain.
   const std::string d = "\"" + l.domain + "\"";
@@ -298,17 +306,18 @@ void readProximity(const JsonNode& root, JobSpec& job) {
 void readBoundary(const JsonNode& root, JobSpec& job) {
   const auto bnd = root.find("boundary");
   if (!bnd) return;
-  bnd->requireObject({"mode", "weight", "samples"});
+  bnd->requireObject({"mode", "weight", "samples", "trim"});
   BoundarySpec& b = job.boundary;
   b.enabled = true;
-  if (const auto m = bnd->find("mode")) b.mode = m->toChoice({"closest", "tangent"});
+  if (const auto m = bnd->find("mode")) b.mode = m->toChoice({"closest", "tangent", "on-web"});
   if (const auto w = bnd->find("weight")) b.weight = w->toPositive();
   if (const auto s = bnd->find("samples")) {
-    if (b.mode != "closest")
-      s->fail("no samples for mode \"" + b.mode + "\" (they are for \"closest\")",
+    if (b.mode == "tangent")
+      s->fail("no samples for mode \"tangent\" (they are for \"closest\" and \"on-web\")",
               describeJson(s->json()));
     b.samples = s->toInt(1, kMaxVertices);
   }
+  if (const auto t = bnd->find("trim")) b.trim = t->toBool();
   if (!hasBoundaryCurve(job))
     bnd->fail("no boundary term without reference.boundary", "a boundary block");
 }
@@ -318,7 +327,7 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (!sol) return;
   sol->requireObject({"max_iterations", "time_limit_s", "function_tolerance", "gradient_tolerance",
                       "step_tolerance", "initial_lambda", "targets", "linear_solver",
-                      "pcg_tolerance"});
+                      "pcg_tolerance", "levels", "coarse_iterations"});
   SolverSpec& s = job.solver;
   if (const auto v = sol->find("max_iterations")) s.maxIterations = v->toInt(1, 100'000'000);
   if (const auto v = sol->find("time_limit_s")) s.timeLimitS = v->toPositive();
@@ -326,6 +335,8 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (const auto v = sol->find("gradient_tolerance")) s.gradientTolerance = v->toPositive();
   if (const auto v = sol->find("step_tolerance")) s.stepTolerance = v->toPositive();
   if (const auto v = sol->find("initial_lambda")) s.initialLambda = v->toPositive();
+  if (const auto v = sol->find("levels")) s.levels = v->toInt(1, 8);
+  if (const auto v = sol->find("coarse_iterations")) s.coarseIterations = v->toInt(1, 100'000'000);
   if (const auto v = sol->find("linear_solver"))
     s.linearSolver = v->toChoice({"auto", "direct", "pcg"});
   if (const auto v = sol->find("pcg_tolerance")) {

@@ -35,6 +35,7 @@ struct LatticeSpec {
   double edge = 0.0;      // footprint: edge length instead of vertices
   std::vector<int> size;  // parallelogram [n1,n2]; hexagon/triangle [side]; cylinder [around, rows]
   double spacing = 0.0;   // parallelogram/hexagon/triangle: edge length of the flat start (0 = fit)
+  double margin = 0.0;    // footprint: keep points this many edge lengths outside the outline too
 };
 
 struct InitSpec {
@@ -65,9 +66,13 @@ struct ProximitySpec {
 
 struct BoundarySpec {
   bool enabled = false;
-  std::string mode = "closest";  // or "tangent"
+  // "closest": the web's boundary polyline to the curve; "tangent": the same by tangent-line
+  // distance (paper Fig. 9); "on-web": the curve lies on the web surface (paper's primary f_bdry,
+  // the web reaching past the curve: lattice.margin, then trim, Fig. 7).
+  std::string mode = "closest";
   double weight = 1.0;
-  int samples = 0;  // closest: samples of the curve (0 = 4 x boundary vertices)
+  int samples = 0;    // closest, on-web: samples of the curve (0 = 4 x boundary vertices)
+  bool trim = false;  // also write the web trimmed to the curve (web-trimmed.json/.obj)
 };
 
 struct SolverSpec {
@@ -79,6 +84,10 @@ struct SolverSpec {
   double initialLambda = 1e-4;
   std::string linearSolver = "auto";  // "auto", "direct" (CHOLMOD) or "pcg" (see solve::Options)
   double pcgTolerance = 1e-3;         // relative residual of the inexact PCG step
+  // Nested iteration: solve first on levels-1 coarser lattices (every other lattice line, edge
+  // doubled each time), carrying each result to the next finer lattice. 1: the job's lattice only.
+  int levels = 1;
+  int coarseIterations = 0;  // iteration limit on each coarse level (0: max_iterations)
   // Stop as soon as every listed relative quality figure (quality.json names) is at or below
   // its value, e.g. {"planarity": 0.009}. Empty: run to convergence.
   std::vector<std::pair<std::string, double>> targets;

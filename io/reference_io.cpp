@@ -584,4 +584,10 @@ reference::BoundaryCurve surfaceBoundary(const reference::Surface& surface) {
   return reference::BoundaryCurve(std::move(loops.front()), true);
 }
 
+std::vector<reference::BoundaryCurve> surfaceBoundaries(const reference::Surface& surface) {
+  std::vector<reference::BoundaryCurve> out;
+  for (auto& loop : surface.boundaryLoops()) out.emplace_back(std::move(loop), true);
+  return out;
+}
+
 }  // namespace hexweb::io

@@ -27,5 +27,7 @@ reference::BoundaryCurve readBoundary(const std::filesystem::path& file);
 // The longest boundary loop of the surface as a closed curve ("surface-boundary" in jobs).
 // Throws InputError when the surface has no boundary (a closed surface).
 reference::BoundaryCurve surfaceBoundary(const reference::Surface& surface);
+// Every boundary loop of the surface (a cylinder-topology reference: its two rims).
+std::vector<reference::BoundaryCurve> surfaceBoundaries(const reference::Surface& surface);
 
 }  // namespace hexweb::io

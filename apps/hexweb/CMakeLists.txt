@@ -1,6 +1,6 @@
 # hexweb_app: the job pipeline shared by the CLI, the benchmarks and the tests.
 set(HEXWEB_APP_SOURCES run_job.cpp commands.cpp planar_commands.cpp variants_command.cpp
-    export_command.cpp)
+    export_command.cpp table_command.cpp)
 add_library(hexweb_app STATIC ${HEXWEB_APP_SOURCES})
 target_include_directories(hexweb_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hexweb_app PUBLIC hexweb::io hexweb::kernel PRIVATE hexweb_warnings)

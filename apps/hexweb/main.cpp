@@ -13,6 +13,7 @@
 
 #include "apps/hexweb/commands.h"
 #include "apps/hexweb/export_command.h"
+#include "apps/hexweb/table_command.h"
 #include "apps/hexweb/variants_command.h"
 #include "io/job.h"
 
@@ -82,6 +83,24 @@ int main(int argc, char** argv) {
                      "summary.md");
   variants->add_flag("--quiet,-q", common.quiet, "no progress on stderr");
 
+  hexweb::app::TableOptions tableOpts;
+  std::string tableManifest, tableOut;
+  CLI::App* table = app.add_subcommand(
+      "table",
+      "run the rows of a Fig. 11 manifest (hexweb-fig11/1) and tabulate them against "
+      "the paper");
+  table->add_option("MANIFEST", tableManifest, "Fig. 11 manifest, e.g. models/fig11.json")
+      ->required();
+  table
+      ->add_option("-o,--output", tableOut,
+                   "output folder (FIG11.md, fig11.json, a folder per row)")
+      ->required();
+  table->add_option("--repeat", tableOpts.repeat, "runs per row; T is the median (default 1)");
+  table->add_option("--rows", tableOpts.rows,
+                    "only the rows of these figures, e.g. 1,7 (Fig. 1 and Fig. 7, 8)");
+  table->add_flag("--quiet,-q", tableOpts.quiet, "no progress on stderr, no table on stdout");
+  table->add_flag("--json", tableOpts.json, "print fig11.json on stdout instead of the Markdown");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -96,6 +115,12 @@ int main(int argc, char** argv) {
     if (deform->parsed()) return hexweb::app::cmdDeform(inputFile, outDir, common);
     if (exportCmd->parsed())
       return hexweb::app::runExportCommand(webFile, exportJob, outDir, common.quiet);
+    if (table->parsed()) {
+      tableOpts.manifest = tableManifest;
+      tableOpts.outDir = tableOut;
+      tableOpts.commandLine = hexweb::app::commandLine(argc, argv);
+      return hexweb::app::runTableCommand(tableOpts);
+    }
     if (variants->parsed()) {
       if (!merge && variantsInputs.size() != 1)
         throw hexweb::io::InputError("variants: expected one sweep file (or --merge DIR...)");

@@ -16,6 +16,7 @@
 #include "io/report_html.h"
 #include "io/web_io.h"
 #include "kernel/lattice/footprint.h"
+#include "kernel/lattice/multilevel.h"
 #include "kernel/planar/plane_web.h"
 #include "kernel/terms/boundary.h"
 #include "kernel/terms/circular.h"
@@ -99,11 +100,13 @@ lattice::Web flatDomain(const LoadedJob& lj, const lattice::Lattice& L,
   return web;
 }
 
+// indexScale: polyline index c of L is index indexScale·c of the job's lattice (coarse levels).
 std::vector<const lattice::Polyline*> selected(const lattice::Lattice& L, int family, int every,
-                                               int offset, size_t minVertices) {
+                                               int offset, size_t minVertices, int indexScale = 1) {
   std::vector<const lattice::Polyline*> out;
   for (const auto& pl : L.polylines(family))
-    if (lattice::selectsIndex(pl.index, every, offset) && pl.vertices.size() >= minVertices)
+    if (lattice::selectsIndex(pl.index * indexScale, every, offset) &&
+        pl.vertices.size() >= minVertices)
       out.push_back(&pl);
   return out;
 }
@@ -201,6 +204,8 @@ LoadedJob loadJob(const std::filesystem::path& jobFile) {
   if (job.reference.boundaryIsSurfaceBoundary) {
     if (!lj.surface) inputError(job, "reference.boundary", "surface-boundary needs a surface");
     lj.boundary = std::make_unique<reference::BoundaryCurve>(io::surfaceBoundary(*lj.surface));
+    if (lj.surface->boundaryLoops().size() > 1)
+      lj.boundaryLoops = io::surfaceBoundaries(*lj.surface);
   } else if (!job.reference.boundaryFile.empty()) {
     lj.boundary =
         std::make_unique<reference::BoundaryCurve>(io::readBoundary(job.reference.boundaryFile));
@@ -240,8 +245,8 @@ lattice::Web initialWeb(const LoadedJob& lj) {
     if (domain == "footprint") {
       lattice::Footprint fp;
       try {
-        fp =
-            lattice::footprintLattice(outlineIn(lj, frame), job.lattice.vertices, job.lattice.edge);
+        fp = lattice::footprintLattice(outlineIn(lj, frame), job.lattice.vertices, job.lattice.edge,
+                                       job.lattice.margin);
       } catch (const std::invalid_argument& e) {
         inputError(job, "lattice", e.what());
       }
@@ -270,7 +275,15 @@ lattice::Web initialWeb(const LoadedJob& lj) {
       for (int v = 0; v < web.V.rows(); ++v) {
         const Eigen::Vector3d p = web.V.row(v).transpose();
         const auto hit = lj.surface->lineHit(p, frame.e3);
-        web.V.row(v) = (hit ? hit->point : lj.surface->closest(p).point).transpose();
+        if (hit) {
+          web.V.row(v) = hit->point.transpose();
+        } else {
+          // Past the reference's border (a lattice margin): level with the closest point
+          // there, at the lattice point's place in the plane, so that the margin does not
+          // collapse onto the border.
+          const Eigen::Vector3d c = lj.surface->closest(p).point;
+          web.V.row(v) = (p + frame.e3.dot(c - p) * frame.e3).transpose();
+        }
       }
     }
     web.units = job.units;
@@ -290,6 +303,10 @@ analysis::QualityRequest qualityRequest(const LoadedJob& lj) {
     for (int r : f.families) q.fairingOrders[r - 1].push_back(f.order);
   q.surface = lj.surface.get();
   q.boundary = lj.boundary.get();
+  q.boundaryOnWeb = lj.job.boundary.enabled && lj.job.boundary.mode == "on-web";
+  for (const auto& c : lj.boundaryLoops) q.boundaryCurves.push_back(&c);
+  q.proximityReferenceToWeb =
+      lj.job.proximity.enabled && lj.job.proximity.mode == "reference-to-web";
   return q;
 }
 
@@ -299,21 +316,46 @@ analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L) {
   return analysis::countDof(L, props);
 }
 
-RunResult runJob(const LoadedJob& lj,
-                 const std::function<void(const solve::IterationInfo&,
-                                          const std::vector<std::string>&)>& progress) {
-  const io::JobSpec& job = lj.job;
-  RunResult res;
-  const auto t0 = Clock::now();
-  res.initial = initialWeb(lj);
-  res.initSeconds = since(t0);
-  const analysis::QualityRequest qreq = qualityRequest(lj);
-  res.initialQuality = analysis::measureQuality(res.initial, qreq);
-  res.dof = dofOf(job, res.initial.lattice);
-  const lattice::Lattice& L = res.initial.lattice;
-  const double scale = res.initialQuality.meanEdge > 0 ? res.initialQuality.meanEdge : 1.0;
+namespace {
 
-  solve::Problem problem(res.initial.V);
+// One level of the solve: the job's terms on `web` (its lattice and positions), solved in place.
+// indexScale: see selected(). With `final`, the fitted planes and circles go into web.info and
+// the job's quality targets may stop the solve.
+solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale, bool final,
+                          double timeLimitS, int maxIterations,
+                          const std::function<void(const solve::IterationInfo&,
+                                                   const std::vector<std::string>&)>& progress) {
+  const io::JobSpec& job = lj.job;
+  const lattice::Lattice& L = web.lattice;
+  const analysis::QualityRequest qreq = qualityRequest(lj);
+  const analysis::QualityReport start = analysis::measureQuality(web, qreq);
+  // The quality targets hold on every level, scaled to what prolongation makes of a coarse
+  // figure: κg doubles (same angles, half the edges), differences of consecutive vertices
+  // halve (the inserted midpoints), distances stay.
+  std::vector<std::pair<std::string, double>> targets = job.solver.targets;
+  if (!final)
+    for (auto& [name, limit] : targets) {
+      if (name == "max_kappa_g") limit *= 0.5;
+      if (name == "fairness_ii" || name == "fairness_iii") limit *= 2.0;
+    }
+  // Already there (a good coarse solution): nothing to do, unless planes or circles are to be
+  // fitted and stored with the result.
+  const bool fits = std::any_of(job.properties.begin(), job.properties.end(),
+                                [](const io::PropertySpec& p) { return p.property != "geodesic"; });
+  if (final && !fits && !targets.empty() && meetsTargets(start, targets)) {
+    solve::Summary summary;
+    summary.termination = solve::Termination::Converged;
+    summary.message = "quality targets reached";
+    return summary;
+  }
+  const double scale = start.meanEdge > 0 ? start.meanEdge : 1.0;
+  // The paper's weights (Fig. 11) are for a web scaled to bounding-box size 1. Distances stay in
+  // job units here, so every term's energy carries D²; f_geod = Σ(Δω/e)² scales as 1/D² and so
+  // gets the factor D⁴ to keep the weights' balance: its residual is Δω·D²/e.
+  const double diag = start.bboxDiagonal > 0 ? start.bboxDiagonal : 1.0;
+  const double geodesicEdge = scale / (diag * diag);
+
+  solve::Problem problem(web.V);
   std::vector<FitOwner<terms::PlanarTerm>> planeOwners;
   std::vector<FitOwner<terms::CircularTerm>> circleOwners;
   // All three families geodesic on every polyline: the simplified f_geod^all (Sec. 3.2).
@@ -322,7 +364,7 @@ RunResult runJob(const LoadedJob& lj,
     if (p.property == "geodesic" && p.every == 1) geodesicAll[p.family - 1] = &p;
   const bool useGeodesicAll = geodesicAll[0] && geodesicAll[1] && geodesicAll[2];
   if (useGeodesicAll) {
-    auto term = std::make_unique<terms::GeodesicAllTerm>(L, scale, "geodesic all");
+    auto term = std::make_unique<terms::GeodesicAllTerm>(L, geodesicEdge, "geodesic all");
     term->setNormalizedWeight(
         (geodesicAll[0]->weight + geodesicAll[1]->weight + geodesicAll[2]->weight) / 3.0);
     problem.addTerm(std::move(term));
@@ -335,14 +377,14 @@ RunResult runJob(const LoadedJob& lj,
     const size_t minVertices = p.property == "horizontal"                           ? 2
                                : p.property == "circular" || p.property == "planar" ? 4
                                                                                     : 3;
-    auto pls = selected(L, p.family, p.every, p.offset, minVertices);
+    auto pls = selected(L, p.family, p.every, p.offset, minVertices, indexScale);
     if (pls.empty())
       inputError(job, field,
                  "selects no polyline with at least " + std::to_string(minVertices) +
                      " vertices on this lattice");
     if (p.property == "geodesic") {
       if (useGeodesicAll) continue;
-      auto term = std::make_unique<terms::GeodesicTerm>(L, p.family, pls, scale, label);
+      auto term = std::make_unique<terms::GeodesicTerm>(L, p.family, pls, geodesicEdge, label);
       if (term->numBlocks() == 0)
         inputError(job, field, "the selected polylines have no interior vertex");
       term->setNormalizedWeight(p.weight);
@@ -375,41 +417,73 @@ RunResult runJob(const LoadedJob& lj,
   }
   std::vector<int> allVertices(L.numVertices());
   for (int v = 0; v < L.numVertices(); ++v) allVertices[v] = v;
+  Eigen::MatrixX3i F(L.triangles().size(), 3);
+  for (size_t f = 0; f < L.triangles().size(); ++f)
+    F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
   if (job.proximity.enabled) {
     std::unique_ptr<solve::Term> term;
     if (job.proximity.mode == "web-to-reference") {
       term = std::make_unique<terms::ProximityWebToReferenceTerm>(*lj.surface, allVertices);
     } else {
-      Eigen::MatrixX3i F(L.triangles().size(), 3);
-      for (size_t f = 0; f < L.triangles().size(); ++f)
-        F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
       const int n = job.proximity.samples > 0 ? job.proximity.samples : 2 * L.numVertices();
-      term = std::make_unique<terms::ProximityReferenceToWebTerm>(F, lj.surface->sampleUniform(n));
+      term = std::make_unique<terms::CurveOnWebTerm>(F, lj.surface->sampleUniform(n), "proximity");
     }
     term->setNormalizedWeight(job.proximity.weight);
     problem.addTerm(std::move(term));
   }
   if (job.boundary.enabled) {
-    const auto& loops = L.boundaryLoops();
-    if (loops.empty()) inputError(job, "boundary", "the lattice has no boundary loop");
-    const auto& loop = *std::max_element(loops.begin(), loops.end(),
-                                         [](auto& a, auto& b) { return a.size() < b.size(); });
     std::unique_ptr<solve::Term> term;
-    if (job.boundary.mode == "tangent") {
-      term = std::make_unique<terms::BoundaryTangentTerm>(*lj.boundary, loop);
+    if (job.boundary.mode == "on-web") {
+      // The paper's f_bdry: ∫ dist(x, Ψ)² over the curve, by closest points on the web surface.
+      const int n = job.boundary.samples > 0
+                        ? job.boundary.samples
+                        : std::max(64, static_cast<int>(4.0 * lj.boundary->length() / scale));
+      term = std::make_unique<terms::CurveOnWebTerm>(F, lj.boundary->sampleUniform(n), "boundary");
     } else {
-      const int n =
-          job.boundary.samples > 0 ? job.boundary.samples : 4 * static_cast<int>(loop.size());
-      term =
-          std::make_unique<terms::BoundaryClosestTerm>(loop, true, lj.boundary->sampleUniform(n));
+      const auto& loops = L.boundaryLoops();
+      if (loops.empty()) inputError(job, "boundary", "the lattice has no boundary loop");
+      // The curves and the web's boundary loops they pull: one curve and the longest loop, or
+      // (several curves: a cylinder's rims) each curve and the loop nearest to it.
+      std::vector<const reference::BoundaryCurve*> curves;
+      if (lj.boundaryLoops.size() > 1 && loops.size() > 1)
+        for (const auto& c : lj.boundaryLoops) curves.push_back(&c);
+      else
+        curves.push_back(lj.boundary.get());
+      std::vector<std::unique_ptr<solve::Term>> parts;
+      int total = 0;
+      for (const auto* curve : curves) {
+        const std::vector<int>* loop =
+            &analysis::boundaryLoopFor(L, web.V, *curve, curves.size() > 1);
+        std::unique_ptr<solve::Term> t;
+        if (job.boundary.mode == "tangent") {
+          t = std::make_unique<terms::BoundaryTangentTerm>(*curve, *loop);
+        } else {
+          const int n =
+              job.boundary.samples > 0 ? job.boundary.samples : 4 * static_cast<int>(loop->size());
+          t = std::make_unique<terms::BoundaryClosestTerm>(*loop, true, curve->sampleUniform(n));
+        }
+        total += t->summands();
+        parts.push_back(std::move(t));
+      }
+      // One weight w over all the curves' summands together.
+      for (size_t k = 0; k + 1 < parts.size(); ++k) {
+        parts[k]->setNormalizedWeight(job.boundary.weight * parts[k]->summands() / total);
+        problem.addTerm(std::move(parts[k]));
+      }
+      term = std::move(parts.back());
+      term->setNormalizedWeight(job.boundary.weight * term->summands() / total);
+      problem.addTerm(std::move(term));
+      term.reset();
     }
-    term->setNormalizedWeight(job.boundary.weight);
-    problem.addTerm(std::move(term));
+    if (term) {
+      term->setNormalizedWeight(job.boundary.weight);
+      problem.addTerm(std::move(term));
+    }
   }
 
   solve::Options opt;
-  opt.maxIterations = job.solver.maxIterations;
-  opt.timeLimitS = job.solver.timeLimitS;
+  opt.maxIterations = maxIterations;
+  opt.timeLimitS = timeLimitS;
   opt.functionTolerance = job.solver.functionTolerance;
   opt.gradientTolerance = job.solver.gradientTolerance;
   opt.stepTolerance = job.solver.stepTolerance;
@@ -421,35 +495,124 @@ RunResult runJob(const LoadedJob& lj,
   std::vector<std::string> names;
   for (const auto& t : problem.terms()) names.push_back(t->name());
   bool targetsReached = false;
-  lattice::Web probe = res.initial;
+  lattice::Web probe = web;
   opt.callback = [&](const solve::IterationInfo& it) {
     if (progress) progress(it, names);
-    if (job.solver.targets.empty() || !it.accepted) return true;
+    if (targets.empty() || !it.accepted) return true;
     for (int v = 0; v < probe.V.rows(); ++v)
       probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];
-    targetsReached = meetsTargets(analysis::measureQuality(probe, qreq), job.solver.targets);
+    targetsReached = meetsTargets(analysis::measureQuality(probe, qreq), targets);
     return !targetsReached;
   };
-  res.summary = solve::solveLevenbergMarquardt(problem, opt);
+  solve::Summary summary = solve::solveLevenbergMarquardt(problem, opt);
   if (targetsReached) {
-    res.summary.termination = solve::Termination::Converged;
-    res.summary.message = "quality targets reached";
+    summary.termination = solve::Termination::Converged;
+    summary.message = "quality targets reached";
   }
-  if (!res.summary.usable()) throw std::runtime_error("solver failed: " + res.summary.message);
+  if (!summary.usable()) throw std::runtime_error("solver failed: " + summary.message);
+  web.V = problem.positions();
+  if (final) {
+    const double* x = problem.x().data();
+    storeFits(planeOwners, L, web,
+              [&](const terms::PlanarTerm& t, int k, lattice::PolylineInfo& i) {
+                i.plane = t.plane(k, x);
+              });
+    storeFits(circleOwners, L, web,
+              [&](const terms::CircularTerm& t, int k, lattice::PolylineInfo& i) {
+                i.circle = t.circle(k, x);
+              });
+  }
+  return summary;
+}
 
+}  // namespace
+
+RunResult runJob(const LoadedJob& lj,
+                 const std::function<void(const solve::IterationInfo&,
+                                          const std::vector<std::string>&)>& progress) {
+  const io::JobSpec& job = lj.job;
+  RunResult res;
+  const auto t0 = Clock::now();
+  res.initial = initialWeb(lj);
+  res.initSeconds = since(t0);
+  const analysis::QualityRequest qreq = qualityRequest(lj);
+  res.initialQuality = analysis::measureQuality(res.initial, qreq);
+  res.dof = dofOf(job, res.initial.lattice);
+
+  // Nested iteration (solver.levels): the chain of coarser lattices, solved coarsest first.
+  std::vector<lattice::Lattice> chain{res.initial.lattice};
+  while (static_cast<int>(chain.size()) < job.solver.levels) {
+    auto coarse = lattice::coarsen(chain.back());
+    if (!coarse || coarse->numVertices() < 64) break;
+    chain.push_back(std::move(*coarse));
+  }
+  std::vector<Eigen::MatrixX3d> starts{res.initial.V};
+  for (size_t k = 1; k < chain.size(); ++k)
+    starts.push_back(lattice::restrictPositions(chain[k - 1], starts.back(), chain[k]));
+  const auto tSolve = Clock::now();
+  Eigen::MatrixX3d carried;
+  std::string coarseNote;
+  for (int k = static_cast<int>(chain.size()) - 1; k >= 1; --k) {
+    lattice::Web level;
+    level.lattice = chain[k];
+    level.V =
+        carried.rows() ? lattice::prolongPositions(chain[k + 1], carried, chain[k]) : starts[k];
+    level.units = res.initial.units;
+    assignProperties(job, level);
+    const double left = job.solver.timeLimitS - since(tSolve);
+    const int iters =
+        job.solver.coarseIterations > 0 ? job.solver.coarseIterations : job.solver.maxIterations;
+    const solve::Summary s =
+        solveLevel(lj, level, 1 << k, false, std::max(left, 1e-3), iters, progress);
+    coarseNote += (coarseNote.empty() ? "" : ", ") + std::to_string(s.iterations) + " on " +
+                  std::to_string(chain[k].numVertices()) + " vertices";
+    carried = std::move(level.V);
+  }
   res.web = res.initial;
-  res.web.V = problem.positions();
-  const double* x = problem.x().data();
-  storeFits(planeOwners, L, res.web,
-            [&](const terms::PlanarTerm& t, int k, lattice::PolylineInfo& i) {
-              i.plane = t.plane(k, x);
-            });
-  storeFits(circleOwners, L, res.web,
-            [&](const terms::CircularTerm& t, int k, lattice::PolylineInfo& i) {
-              i.circle = t.circle(k, x);
-            });
+  if (carried.rows()) res.web.V = lattice::prolongPositions(chain[1], carried, chain[0]);
+  const double left = job.solver.timeLimitS - since(tSolve);
+  res.summary =
+      solveLevel(lj, res.web, 1, true, std::max(left, 1e-3), job.solver.maxIterations, progress);
+  if (!coarseNote.empty()) res.summary.message += " (after coarse levels: " + coarseNote + ")";
   res.quality = analysis::measureQuality(res.web, qreq);
+  if (job.boundary.enabled && job.boundary.trim && lj.boundary) {
+    res.trimmed = true;
+    res.trimmedWeb = trimToCurve(job, res.web, *lj.boundary);
+    analysis::QualityRequest tq = qreq;
+    tq.boundaryOnWeb = false;
+    tq.proximityReferenceToWeb = false;
+    res.trimmedQuality = analysis::measureQuality(res.trimmedWeb, tq);
+  }
   return res;
+}
+
+lattice::Web trimToCurve(const io::JobSpec& job, const lattice::Web& web,
+                         const reference::BoundaryCurve& curve) {
+  const lattice::PlaneFrame frame = lattice::fitFrame(curve.points());
+  std::vector<std::vector<Eigen::Vector2d>> outline(1);
+  for (const auto& p : curve.points()) outline[0].push_back(frame.toPlane(p));
+  const lattice::Lattice& L = web.lattice;
+  std::vector<char> in(L.numVertices(), 0);
+  for (int v = 0; v < L.numVertices(); ++v)
+    in[v] = lattice::insideOutline(outline, frame.toPlane(web.V.row(v).transpose()));
+  std::vector<char> keep(L.numVertices(), 0);
+  for (const auto& t : L.triangles())
+    if (in[t[0]] && in[t[1]] && in[t[2]]) keep[t[0]] = keep[t[1]] = keep[t[2]] = 1;
+  std::vector<lattice::IJ> pts;
+  std::vector<int> from;
+  for (int v = 0; v < L.numVertices(); ++v)
+    if (keep[v]) pts.push_back(L.ij(v)), from.push_back(v);
+  if (pts.empty()) inputError(job, "boundary.trim", "no triangle of the web lies inside the curve");
+  lattice::Web out;
+  out.lattice = lattice::Lattice::fromPoints(pts);
+  out.units = web.units;
+  out.V.resize(out.lattice.numVertices(), 3);
+  for (int v = 0; v < out.lattice.numVertices(); ++v) {
+    const lattice::IJ q = out.lattice.ij(v);
+    out.V.row(v) = web.V.row(L.vertex(q.i, q.j));
+  }
+  assignProperties(job, out);
+  return out;
 }
 
 void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesystem::path& dir) {
@@ -461,6 +624,12 @@ void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesys
     io::cad::addExportFiles(r.web, options, out);
   }
   out.add("web.json", io::webToJson(r.web));
+  if (r.trimmed) {
+    out.add("web-trimmed.json", io::webToJson(r.trimmedWeb));
+    out.add("web-trimmed.obj", io::webToObj(r.trimmedWeb));
+    out.add("quality-trimmed.json", io::qualityToJson(r.trimmedQuality, nullptr, nullptr, nullptr,
+                                                      lj.job.name + " (trimmed)"));
+  }
   out.add("web.obj", io::webToObj(r.web));
   out.add("quality.json",
           io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof, lj.job.name));

@@ -21,6 +21,9 @@ struct LoadedJob {
   io::JobSpec job;
   std::unique_ptr<reference::Surface> surface;         // null for a boundary-only job
   std::unique_ptr<reference::BoundaryCurve> boundary;  // null without boundary
+  // "surface-boundary" of a reference with several boundary loops (a cylinder's two rims): all
+  // of them (`boundary` is the first). Empty otherwise.
+  std::vector<reference::BoundaryCurve> boundaryLoops;
   double loadSeconds = 0.0;
 };
 
@@ -32,6 +35,11 @@ struct RunResult {
   analysis::QualityReport quality;
   analysis::DofCount dof;
   double initSeconds = 0.0;
+  // boundary.trim: the web cut to the boundary curve (paper Fig. 7) and its figures, measured
+  // as for a web that ends at the curve (its vertices to the reference, the curve to its rim).
+  bool trimmed = false;
+  lattice::Web trimmedWeb;
+  analysis::QualityReport trimmedQuality;
 };
 
 // Reads and validates the job and its reference files (io::InputError on bad input).
@@ -43,6 +51,10 @@ lattice::Web initialWeb(const LoadedJob& job);
 void assignProperties(const io::JobSpec& job, lattice::Web& web);
 analysis::QualityRequest qualityRequest(const LoadedJob& job);
 analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L);
+// The vertices of `web` inside `curve` (seen in the curve's best-fit plane) that make up whole
+// triangles; properties re-assigned from the job, fits dropped. Throws io::InputError if none.
+lattice::Web trimToCurve(const io::JobSpec& job, const lattice::Web& web,
+                         const reference::BoundaryCurve& curve);
 // Optimizes. `progress` receives each iteration (may be empty).
 RunResult runJob(const LoadedJob& job,
                  const std::function<void(const solve::IterationInfo&,

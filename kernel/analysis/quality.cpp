@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 
 namespace hexweb::analysis {
 
@@ -49,6 +51,29 @@ double geodesicCurvature(const lattice::Lattice& L, const Eigen::MatrixX3d& V, i
   const double plus = w[a] + w[(a + 1) % 6] + w[(a + 2) % 6];
   const double minus = w[(a + 3) % 6] + w[(a + 4) % 6] + w[(a + 5) % 6];
   return std::abs(plus - minus) / (e[a].norm() + e[(a + 3) % 6].norm());
+}
+
+const std::vector<int>& boundaryLoopFor(const lattice::Lattice& L, const Eigen::MatrixX3d& V,
+                                        const reference::BoundaryCurve& curve, bool severalCurves) {
+  const auto& loops = L.boundaryLoops();
+  if (loops.empty()) throw std::invalid_argument("boundaryLoopFor: the lattice has no boundary");
+  if (!severalCurves)
+    return *std::max_element(loops.begin(), loops.end(),
+                             [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  auto centroid = [](const auto& pts) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) c += p;
+    return Eigen::Vector3d(c / static_cast<double>(pts.size()));
+  };
+  const Eigen::Vector3d cc = centroid(curve.points());
+  const std::vector<int>* best = &loops.front();
+  double bestD = std::numeric_limits<double>::infinity();
+  for (const auto& l : loops) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int v : l) pts.push_back(V.row(v).transpose());
+    if (const double d = (centroid(pts) - cc).norm(); d < bestD) bestD = d, best = &l;
+  }
+  return *best;
 }
 
 double planarityOf(const std::vector<Eigen::Vector3d>& points) {
@@ -211,7 +236,39 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
   }
   q.meanEdge = edgeCount ? edgeSum / static_cast<double>(edgeCount) : 0.0;
 
-  if (request.surface) {
+  // The web's triangles, for distances to the web surface.
+  std::unique_ptr<reference::TriangleMeshIndex> webIndex;
+  auto webSurface = [&]() -> const reference::TriangleMeshIndex& {
+    if (!webIndex) {
+      Eigen::MatrixX3i F(L.triangles().size(), 3);
+      for (size_t f = 0; f < L.triangles().size(); ++f)
+        F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
+      webIndex = std::make_unique<reference::TriangleMeshIndex>();
+      webIndex->build(V, F);
+    }
+    return *webIndex;
+  };
+  auto maxDistanceToWeb = [&](const std::vector<Eigen::Vector3d>& pts) {
+    const auto& index = webSurface();
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, pts.size(), 256), 0.0,
+        [&](const tbb::blocked_range<size_t>& rg, double acc) {
+          for (size_t k = rg.begin(); k < rg.end(); ++k)
+            acc = std::max(acc, index.closest(pts[k]).distance);
+          return acc;
+        },
+        [](double a, double b) { return std::max(a, b); });
+  };
+  const bool haveTriangles = !L.triangles().empty();
+
+  if (request.surface && request.proximityReferenceToWeb && haveTriangles) {
+    // The reference's samples to the web surface (the expression of f_prox in that mode).
+    // Its tessellation's vertices (corners and rims included) and random samples between them.
+    std::vector<Eigen::Vector3d> pts = request.surface->sampleUniform(request.proximitySamples);
+    const auto& SV = request.surface->vertices();
+    for (Eigen::Index v = 0; v < SV.rows(); ++v) pts.push_back(SV.row(v).transpose());
+    q.proximity.overall = maxDistanceToWeb(pts);
+  } else if (request.surface) {
     const double m = tbb::parallel_reduce(
         tbb::blocked_range<int>(0, q.numVertices, 128), 0.0,
         [&](const tbb::blocked_range<int>& rg, double acc) {
@@ -222,23 +279,32 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
         [](double a, double b) { return std::max(a, b); });
     q.proximity.overall = m;
   }
-  if (request.boundary && !L.boundaryLoops().empty()) {
-    // The web boundary: the longest boundary loop (the outer one on a disk).
-    const auto& loop =
-        *std::max_element(L.boundaryLoops().begin(), L.boundaryLoops().end(),
-                          [](const auto& a, const auto& b) { return a.size() < b.size(); });
-    const auto samples = request.boundary->sampleUniform(request.boundarySamples);
+
+  std::vector<const reference::BoundaryCurve*> curves = request.boundaryCurves;
+  if (curves.empty() && request.boundary) curves.push_back(request.boundary);
+  if (!curves.empty() && request.boundaryOnWeb && haveTriangles) {
     double m = 0.0;
-    for (const auto& x : samples) {
-      double best = std::numeric_limits<double>::infinity();
-      for (size_t k = 0; k < loop.size(); ++k) {
-        const Eigen::Vector3d a = V.row(loop[k]).transpose();
-        const Eigen::Vector3d b = V.row(loop[(k + 1) % loop.size()]).transpose();
-        const Eigen::Vector3d ab = b - a;
-        const double t = std::clamp((x - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
-        best = std::min(best, (a + t * ab - x).norm());
+    for (const auto* c : curves)
+      m = std::max(m, maxDistanceToWeb(c->sampleUniform(request.boundarySamples)));
+    q.boundary.overall = m;
+  } else if (!curves.empty() && !L.boundaryLoops().empty()) {
+    // Each curve against its boundary loop of the web (a disk: the longest loop, the outer
+    // one; a cylinder: the rim nearest to it).
+    double m = 0.0;
+    for (const auto* curve : curves) {
+      const std::vector<int>* loop = &boundaryLoopFor(L, V, *curve, curves.size() > 1);
+      for (const auto& x : curve->sampleUniform(request.boundarySamples)) {
+        double best = std::numeric_limits<double>::infinity();
+        for (size_t k = 0; k < loop->size(); ++k) {
+          const Eigen::Vector3d a = V.row((*loop)[k]).transpose();
+          const Eigen::Vector3d b = V.row((*loop)[(k + 1) % loop->size()]).transpose();
+          const Eigen::Vector3d ab = b - a;
+          const double t =
+              std::clamp((x - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+          best = std::min(best, (a + t * ab - x).norm());
+        }
+        m = std::max(m, best);
       }
-      m = std::max(m, best);
     }
     q.boundary.overall = m;
   }

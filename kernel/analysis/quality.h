@@ -33,8 +33,10 @@ struct QualityReport {
   Figure circularity;
   Figure fairnessII;   // of faired families of order 2
   Figure fairnessIII;  // of faired families of order 3
-  Figure proximity;    // max distance of web vertices to the reference
-  Figure boundary;     // max distance of boundary-curve samples to the web boundary
+  Figure proximity;    // max distance of web vertices to the reference (or, with
+                       // QualityRequest::proximityReferenceToWeb, of its samples to the web)
+  Figure boundary;     // max distance of boundary-curve samples to the web boundary (or, with
+                       // QualityRequest::boundaryOnWeb, to the web surface)
   std::vector<const Figure*> figures() const {
     return {&kappaG, &planarity, &circularity, &fairnessII, &fairnessIII, &proximity, &boundary};
   }
@@ -47,6 +49,16 @@ struct QualityRequest {
   const reference::Surface* surface = nullptr;
   const reference::BoundaryCurve* boundary = nullptr;
   int boundarySamples = 2000;
+  // The curve is to lie on the web surface (boundary mode "on-web", the paper's f_bdry), not
+  // along the web's boundary polyline.
+  bool boundaryOnWeb = false;
+  // Several curves (a cylinder's two rims): each is measured against the web's boundary loop
+  // nearest to it. Empty: just `boundary`.
+  std::vector<const reference::BoundaryCurve*> boundaryCurves;
+  // Proximity mode "reference-to-web": samples of the reference to the web surface, instead of
+  // the web's vertices to the reference.
+  bool proximityReferenceToWeb = false;
+  int proximitySamples = 20000;
 };
 
 // Figures of `web`: polylines are judged by web.info[r][k].properties.
@@ -54,6 +66,10 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
 
 // κg at interior vertex v for family r (1..3): |θ₊ - θ₋| / (|e_r| + |e_{r+3}|).
 double geodesicCurvature(const lattice::Lattice& L, const Eigen::MatrixX3d& V, int v, int r);
+// The boundary loop of L (at positions V) a boundary curve belongs to: with several curves (a
+// cylinder's rims) the loop whose centroid is nearest the curve's, else the longest loop.
+const std::vector<int>& boundaryLoopFor(const lattice::Lattice& L, const Eigen::MatrixX3d& V,
+                                        const reference::BoundaryCurve& curve, bool severalCurves);
 // Max distance of points to their least-squares plane (PCA).
 double planarityOf(const std::vector<Eigen::Vector3d>& points);
 // Max |z - mean z|.

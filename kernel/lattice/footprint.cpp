@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -37,9 +38,24 @@ double signedArea(const std::vector<Eigen::Vector2d>& loop) {
   return 0.5 * a;
 }
 
-// Points of the lattice with edge h inside the outline.
+double distanceToOutline(const std::vector<std::vector<Eigen::Vector2d>>& loops,
+                         const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& loop : loops)
+    for (size_t a = 0, n = loop.size(), b = n - 1; a < n; b = a++) {
+      const Eigen::Vector2d ab = loop[a] - loop[b];
+      const double t =
+          std::clamp((p - loop[b]).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+      best = std::min(best, (loop[b] + t * ab - p).squaredNorm());
+    }
+  return std::sqrt(best);
+}
+
+// Points of the lattice with edge h inside the outline or within `margin` of it.
 std::vector<IJ> pointsInside(const std::vector<std::vector<Eigen::Vector2d>>& loops, double h,
-                             const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+                             Eigen::Vector2d lo, Eigen::Vector2d hi, double margin) {
+  lo.array() -= margin;
+  hi.array() += margin;
   const double s3 = std::sqrt(3.0) / 2.0;
   const int j0 = static_cast<int>(std::floor(lo.y() / (s3 * h))) - 1;
   const int j1 = static_cast<int>(std::ceil(hi.y() / (s3 * h))) + 1;
@@ -48,7 +64,9 @@ std::vector<IJ> pointsInside(const std::vector<std::vector<Eigen::Vector2d>>& lo
     const int i0 = static_cast<int>(std::floor(lo.x() / h - 0.5 * j)) - 1;
     const int i1 = static_cast<int>(std::ceil(hi.x() / h - 0.5 * j)) + 1;
     for (int i = i0; i <= i1; ++i)
-      if (inside(loops, latticePoint({i, j}, h))) pts.push_back({i, j});
+      if (const Eigen::Vector2d q = latticePoint({i, j}, h);
+          inside(loops, q) || (margin > 0.0 && distanceToOutline(loops, q) <= margin))
+        pts.push_back({i, j});
   }
   return pts;
 }
@@ -111,8 +129,15 @@ Eigen::Vector2d latticePoint(const IJ& p, double h) {
   return {h * (p.i + 0.5 * p.j), h * (std::sqrt(3.0) / 2.0) * p.j};
 }
 
+bool insideOutline(const std::vector<std::vector<Eigen::Vector2d>>& loops,
+                   const Eigen::Vector2d& p) {
+  return inside(loops, p);
+}
+
 Footprint footprintLattice(const std::vector<std::vector<Eigen::Vector2d>>& outline,
-                           int targetVertices, double edge) {
+                           int targetVertices, double edge, double margin) {
+  if (!(margin >= 0.0) || !std::isfinite(margin))
+    throw std::invalid_argument("the footprint margin must be >= 0");
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
   double area = 0.0;
   for (const auto& loop : outline) {
@@ -129,13 +154,22 @@ Footprint footprintLattice(const std::vector<std::vector<Eigen::Vector2d>>& outl
   std::vector<IJ> pts;
   if (edge > 0.0) {
     fp.edge = edge;
-    pts = largestPiece(pointsInside(outline, edge, lo, hi));
+    pts = largestPiece(pointsInside(outline, edge, lo, hi, margin * edge));
   } else {
     if (targetVertices < 3) throw std::invalid_argument("footprint needs >= 3 vertices");
     // Density of a triangular lattice: 2/(√3 h²) vertices per unit area.
     double h = std::sqrt(2.0 * area / (std::sqrt(3.0) * targetVertices));
+    if (margin > 0.0) {
+      // The margin adds about perimeter·margin·h of area.
+      double perimeter = 0.0;
+      for (const auto& loop : outline)
+        for (size_t a = 0, n = loop.size(), b = n - 1; a < n; b = a++)
+          perimeter += (loop[a] - loop[b]).norm();
+      for (int k = 0; k < 20; ++k)
+        h = std::sqrt(2.0 * (area + perimeter * margin * h) / (std::sqrt(3.0) * targetVertices));
+    }
     for (int attempt = 0; attempt < 40; ++attempt) {
-      pts = largestPiece(pointsInside(outline, h, lo, hi));
+      pts = largestPiece(pointsInside(outline, h, lo, hi, margin * h));
       if (static_cast<int>(pts.size()) >= targetVertices) break;
       const double ratio = pts.empty() ? 0.5 : static_cast<double>(pts.size()) / targetVertices;
       h *= std::min(0.995, std::sqrt(std::max(ratio, 0.25)));

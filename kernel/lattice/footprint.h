@@ -37,8 +37,14 @@ struct Footprint {
 };
 
 // outline: loops in plane coordinates. Exactly one of targetVertices (> 0) or edge (> 0).
+// margin: points within margin·edge outside the outline are kept too (a web reaching past a
+// boundary curve, to be trimmed afterwards: paper Fig. 7); the vertex target counts them.
 // Throws std::invalid_argument when the outline has no area or nothing fits.
 Footprint footprintLattice(const std::vector<std::vector<Eigen::Vector2d>>& outline,
-                           int targetVertices, double edge);
+                           int targetVertices, double edge, double margin = 0.0);
+
+// Even-odd inside test of p against the loops.
+bool insideOutline(const std::vector<std::vector<Eigen::Vector2d>>& loops,
+                   const Eigen::Vector2d& p);
 
 }  // namespace hexweb::lattice

@@ -44,7 +44,9 @@ class NormalEquations {
     };
     std::vector<std::pair<int, int>> pairs;
     for (const auto& t : problem.terms()) {
-      for (int b = 0; b < t->numBlocks(); ++b) {
+      // A dynamic term declares every pair its blocks may couple; its current blocks are among
+      // them (layout() checks), so listing them again would only add duplicates.
+      for (int b = 0; b < (t->dynamic() ? 0 : t->numBlocks()); ++b) {
         const int* c = t->cols(b);
         for (int p = 0; p < t->numCols(b); ++p)
           for (int q = p + 1; q < t->numCols(b); ++q) addPair(c[p], c[q]);

@@ -3,7 +3,29 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
 namespace hexweb::terms {
+
+namespace {
+
+// The web's triangles at x in the tree: built once, then refitted (same triangles every
+// iteration: only the boxes move).
+void indexWeb(reference::TriangleMeshIndex& index, bool& built, const Eigen::MatrixX3i& F,
+              const double* x) {
+  Eigen::MatrixX3d V(F.maxCoeff() + 1, 3);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) << x[3 * v], x[3 * v + 1], x[3 * v + 2];
+  if (built) {
+    index.refit(V);
+  } else {
+    index.build(V, F);
+    built = true;
+  }
+}
+
+}  // namespace
 
 ProximityWebToReferenceTerm::ProximityWebToReferenceTerm(const reference::Surface& surface,
                                                          const std::vector<int>& vertices)
@@ -44,8 +66,9 @@ void ProximityWebToReferenceTerm::evaluateBlock(int b, const double* x, double* 
 }
 
 ProximityReferenceToWebTerm::ProximityReferenceToWebTerm(const Eigen::MatrixX3i& F,
-                                                         std::vector<Eigen::Vector3d> samples)
-    : F_(F), samples_(std::move(samples)) {
+                                                         std::vector<Eigen::Vector3d> samples,
+                                                         std::string label)
+    : F_(F), samples_(std::move(samples)), name_(std::move(label)) {
   bary_.assign(samples_.size(), Eigen::Vector3d(1.0, 0.0, 0.0));
   for (size_t s = 0; s < samples_.size(); ++s)
     for (int c = 0; c < 3; ++c) {
@@ -62,15 +85,7 @@ void ProximityReferenceToWebTerm::potentialPairs(std::vector<std::pair<int, int>
 }
 
 void ProximityReferenceToWebTerm::update(const double* x) {
-  Eigen::MatrixX3d V(F_.maxCoeff() + 1, 3);
-  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) << x[3 * v], x[3 * v + 1], x[3 * v + 2];
-  // Same triangles every iteration: refit the tree's boxes instead of rebuilding it.
-  if (built_) {
-    index_.refit(V);
-  } else {
-    index_.build(V, F_);
-    built_ = true;
-  }
+  indexWeb(index_, built_, F_, x);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, samples_.size(), 64), [&](const auto& rg) {
     for (size_t s = rg.begin(); s < rg.end(); ++s) {
       const reference::ClosestPoint cp = index_.closest(samples_[s]);
@@ -92,6 +107,95 @@ void ProximityReferenceToWebTerm::evaluateBlock(int b, const double* x, double* 
   r[0] = samples_[s][coord] - (w[0] * x[c[0]] + w[1] * x[c[1]] + w[2] * x[c[2]]);
   if (J)
     for (int k = 0; k < 3; ++k) J[k] = -w[k];
+}
+
+CurveOnWebTerm::CurveOnWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples,
+                               std::string label)
+    : F_(F), samples_(std::move(samples)), name_(std::move(label)) {
+  if (F_.rows() == 0) throw std::invalid_argument("curve-on-web term: the web has no triangle");
+  bary_.assign(samples_.size(), Eigen::Vector3d(1.0, 0.0, 0.0));
+  directions_.assign(samples_.size(), Eigen::Matrix3d::Zero());
+  // Border edges: edges of one triangle only.
+  std::map<std::pair<int, int>, int> count;
+  for (Eigen::Index f = 0; f < F_.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++count[std::minmax(F_(f, (k + 1) % 3), F_(f, (k + 2) % 3))];
+  borderEdge_.assign(F_.rows(), 0);
+  borderVertex_.assign(F_.maxCoeff() + 1, 0);
+  for (Eigen::Index f = 0; f < F_.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F_(f, (k + 1) % 3), b = F_(f, (k + 2) % 3);
+      if (count[std::minmax(a, b)] == 1) {
+        borderEdge_[f] |= static_cast<char>(1 << k);
+        borderVertex_[a] = borderVertex_[b] = 1;
+      }
+    }
+  std::vector<int> cols9;
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < 3; ++c) cols9.push_back(3 * F_(0, k) + c);
+  for (size_t s = 0; s < samples_.size(); ++s) addBlock(3, cols9);
+}
+
+void CurveOnWebTerm::potentialPairs(std::vector<std::pair<int, int>>& pairs) const {
+  // A sample couples all coordinates of its triangle's three vertices.
+  for (Eigen::Index f = 0; f < F_.rows(); ++f)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        for (int c = 0; c < 3; ++c)
+          for (int d = 0; d < 3; ++d)
+            if (3 * F_(f, a) + c < 3 * F_(f, b) + d)
+              pairs.emplace_back(3 * F_(f, a) + c, 3 * F_(f, b) + d);
+}
+
+void CurveOnWebTerm::update(const double* x) {
+  indexWeb(index_, built_, F_, x);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, samples_.size(), 64), [&](const auto& rg) {
+    for (size_t s = rg.begin(); s < rg.end(); ++s) {
+      const reference::ClosestPoint cp = index_.closest(samples_[s]);
+      const int f = cp.triangle;
+      bary_[s] = cp.bary;
+      const Eigen::Vector3d n = cp.normal.allFinite() && cp.normal.squaredNorm() > 0.5
+                                    ? Eigen::Vector3d(cp.normal)
+                                    : Eigen::Vector3d(Eigen::Vector3d::UnitZ());
+      // On the border: on a border edge (its opposite barycentric coordinate 0), or at a
+      // border vertex (the other two 0).
+      bool border = false;
+      const double eps = 1e-9;
+      for (int k = 0; k < 3; ++k) {
+        if (cp.bary[k] > eps) continue;
+        if (borderEdge_[f] & (1 << k)) border = true;
+        const int o1 = (k + 1) % 3, o2 = (k + 2) % 3;
+        if (cp.bary[o1] <= eps && borderVertex_[F_(f, o2)]) border = true;
+        if (cp.bary[o2] <= eps && borderVertex_[F_(f, o1)]) border = true;
+      }
+      Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+      D.row(0) = n.transpose();
+      if (border) {
+        const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+        D.row(1) = t1.transpose();
+        D.row(2) = t2.transpose();
+      }
+      directions_[s] = D;
+      int cols9[9];
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c) cols9[3 * k + c] = 3 * F_(f, k) + c;
+      setCols(static_cast<int>(s), cols9);
+    }
+  });
+}
+
+void CurveOnWebTerm::evaluateBlock(int b, const double* x, double* r, double* J) const {
+  const int* c = cols(b);
+  const Eigen::Vector3d& w = bary_[b];
+  const Eigen::Matrix3d& D = directions_[b];
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k)
+    p += w[k] * Eigen::Vector3d(x[c[3 * k]], x[c[3 * k + 1]], x[c[3 * k + 2]]);
+  const Eigen::Vector3d d = D * (p - samples_[b]);
+  for (int i = 0; i < 3; ++i) r[i] = d[i];
+  if (J)
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k)
+        for (int e = 0; e < 3; ++e) J[9 * i + 3 * k + e] = w[k] * D(i, e);
 }
 
 }  // namespace hexweb::terms

@@ -30,9 +30,11 @@ class ProximityWebToReferenceTerm : public solve::Term {
 
 class ProximityReferenceToWebTerm : public solve::Term {
  public:
-  // F: #F by 3 triangles of the web; samples on the reference surface.
-  ProximityReferenceToWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples);
-  std::string name() const override { return "proximity"; }
+  // F: #F by 3 triangles of the web; samples on the reference surface (or, as the paper's
+  // f_bdry, on the boundary curve: label "boundary").
+  ProximityReferenceToWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples,
+                              std::string label = "proximity");
+  std::string name() const override { return name_; }
   void evaluateBlock(int b, const double* x, double* r, double* J) const override;
   void update(const double* x) override;
   bool dynamic() const override { return true; }
@@ -45,6 +47,36 @@ class ProximityReferenceToWebTerm : public solve::Term {
   std::vector<Eigen::Vector3d> bary_;  // per sample
   reference::TriangleMeshIndex index_;
   bool built_ = false;
+  std::string name_;
+};
+
+// The paper's f_bdry, ∫ dist(x, Ψ)² over the boundary curve, for a web reaching past the curve:
+// each curve sample x against its closest point p on the web, by the distance to the tangent
+// plane there, n·(p − x) (n: the triangle's normal, held with the closest point until the next
+// update). Unlike the point-to-point form the web may slide along the curve freely, which a
+// geodesic web needs; and as the curve lies inside the web there is no shrinking to fear.
+// Where the closest point is on the web's border (the curve ran off the web) the in-plane
+// components count too, so the web is pulled back under the curve. Three rows per sample.
+class CurveOnWebTerm : public solve::Term {
+ public:
+  CurveOnWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples,
+                 std::string label = "boundary");
+  std::string name() const override { return name_; }
+  void evaluateBlock(int b, const double* x, double* r, double* J) const override;
+  void update(const double* x) override;
+  bool dynamic() const override { return true; }
+  void potentialPairs(std::vector<std::pair<int, int>>& pairs) const override;
+
+ private:
+  Eigen::MatrixX3i F_;
+  std::vector<Eigen::Vector3d> samples_;
+  std::vector<Eigen::Vector3d> bary_;        // per sample
+  std::vector<Eigen::Matrix3d> directions_;  // per sample: rows n, and t1, t2 (or 0)
+  std::vector<char> borderEdge_;             // per triangle, bit k: edge opposite vertex k
+  std::vector<char> borderVertex_;
+  reference::TriangleMeshIndex index_;
+  bool built_ = false;
+  std::string name_;
 };
 
 }  // namespace hexweb::terms

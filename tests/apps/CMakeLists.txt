@@ -3,6 +3,7 @@ hexweb_add_test(test_cli SOURCES cli_test.cpp LIBS nlohmann_json::nlohmann_json 
                 LABELS cli)
 add_dependencies(test_cli hexweb)
 add_subdirectory(variants)
+add_subdirectory(table)
 add_subdirectory(report_html)
 add_subdirectory(freecad_macro)
 add_subdirectory(freecad)

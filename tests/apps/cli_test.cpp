@@ -133,22 +133,39 @@ Recomputed recompute(const json& web) {
 }
 
 // Brute-force distance from points to an OBJ triangle mesh (no acceleration structure).
-double maxDistanceToObj(const std::vector<Eigen::Vector3d>& pts, const fs::path& obj) {
+struct TriangleMesh {
   std::vector<Eigen::Vector3d> V;
   std::vector<std::array<int, 3>> F;
+};
+
+TriangleMesh readObj(const fs::path& obj) {
+  TriangleMesh m;
   std::ifstream in(obj);
   std::string tag;
   while (in >> tag) {
     if (tag == "v") {
       double x, y, z;
       in >> x >> y >> z;
-      V.emplace_back(x, y, z);
+      m.V.emplace_back(x, y, z);
     } else if (tag == "f") {
       int a, b, c;
       in >> a >> b >> c;
-      F.push_back({a - 1, b - 1, c - 1});
+      m.F.push_back({a - 1, b - 1, c - 1});
     }
   }
+  return m;
+}
+
+double maxDistanceToMesh(const std::vector<Eigen::Vector3d>& pts, const TriangleMesh& mesh);
+
+double maxDistanceToObj(const std::vector<Eigen::Vector3d>& pts, const fs::path& obj) {
+  return maxDistanceToMesh(pts, readObj(obj));
+}
+
+// Brute force: every point against every triangle.
+double maxDistanceToMesh(const std::vector<Eigen::Vector3d>& pts, const TriangleMesh& mesh) {
+  const auto& V = mesh.V;
+  const auto& F = mesh.F;
   auto segDist = [](const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     const Eigen::Vector3d ab = b - a;
     const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
@@ -441,10 +458,24 @@ TEST(Cli, ReferenceToWebProximity) {
       runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const json q = readJson(d / "out" / "quality.json");
-  const Recomputed rc = recompute(readJson(d / "out" / "web.json"));
+  const json web = readJson(d / "out" / "web.json");
+  const Recomputed rc = recompute(web);
   EXPECT_LE(q["figures"]["planarity"]["relative"].get<double>(), 0.009);
-  EXPECT_NEAR(q["figures"]["proximity"]["absolute"].get<double>(),
-              maxDistanceToObj(rc.V, d / "wave.obj"), 1e-9 * rc.diagonal);
+  // In this mode m_prox is the expression of f_prox: the reference's distance to the web (paper
+  // Fig. 11 caption). Recomputed from the wave's vertices and triangle centroids against the
+  // web's triangles, by brute force; quality.json uses 20000 random samples, so the two maxima
+  // agree closely but not exactly.
+  TriangleMesh webMesh;
+  webMesh.V = rc.V;
+  for (const auto& t : web["triangles"]) webMesh.F.push_back({t[0], t[1], t[2]});
+  const TriangleMesh wave = readObj(d / "wave.obj");
+  std::vector<Eigen::Vector3d> probes = wave.V;
+  for (const auto& f : wave.F) probes.push_back((wave.V[f[0]] + wave.V[f[1]] + wave.V[f[2]]) / 3.0);
+  const double brute = maxDistanceToMesh(probes, webMesh);
+  const double reported = q["figures"]["proximity"]["absolute"].get<double>();
+  EXPECT_GT(reported, 0.8 * brute);
+  EXPECT_LT(reported, 1.25 * brute);
+  EXPECT_LE(q["figures"]["proximity"]["relative"].get<double>(), 0.01);
   const json& terms = q["solver"]["terms"];
   ASSERT_EQ(terms.size(), 5u);
   EXPECT_LT(terms[4]["final"].get<double>(), terms[4]["initial"].get<double>() + 1e-30);

@@ -278,7 +278,8 @@ const BadJob kBadJobs[] = {
      "init, properties, fairing, proximity, boundary, solver or export, got unknown key "
      "\"propertys\" (did you mean \"properties\"?)"},
     {"unknown_lattice_key", [](J& j) { j["lattice"]["vertex"] = 3; },
-     "lattice.vertex: expected one of the keys domain, vertices, edge, size or spacing, got "
+     "lattice.vertex: expected one of the keys domain, vertices, edge, size, spacing or margin, "
+     "got "
      "unknown "
      "key \"vertex\""},
     {"unknown_property_key", [](J& j) { j["properties"][1]["familly"] = 3; },
@@ -391,7 +392,7 @@ const BadJob kBadJobs[] = {
     {"proximity_samples_wrong_mode", [](J& j) { j["proximity"]["samples"] = 100; },
      "proximity.samples: expected no samples for mode \"web-to-reference\""},
     {"boundary_mode", [](J& j) { j["boundary"]["mode"] = "nearest"; },
-     "boundary.mode: expected one of \"closest\" or \"tangent\", got \"nearest\""},
+     "boundary.mode: expected one of \"closest\", \"tangent\" or \"on-web\", got \"nearest\""},
     {"init_method", [](J& j) { j["init"]["method"] = "random"; },
      "init.method: expected one of \"project\", \"closest\", \"pca-plane\", \"planar-web\" or "
      "\"file\", got "

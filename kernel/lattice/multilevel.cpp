@@ -1,0 +1,116 @@
+#include "kernel/lattice/multilevel.h"
+
+#include <algorithm>
+#include <vector>
+
+namespace hexweb::lattice {
+
+namespace {
+
+bool even(int a) { return a % 2 == 0; }
+
+}  // namespace
+
+std::optional<Lattice> coarsen(const Lattice& L) {
+  Lattice coarse;
+  if (L.periodic()) {
+    const int p = L.period();
+    if (p % 2 != 0 || p < 6) return std::nullopt;
+    int rows = 0;
+    for (const IJ& q : L.ijs()) rows = std::max(rows, q.i + 1);
+    coarse = Lattice::cylinder(p / 2, (rows + 1) / 2);
+  } else {
+    std::vector<IJ> pts;
+    for (const IJ& q : L.ijs())
+      if (even(q.i) && even(q.j)) pts.push_back({q.i / 2, q.j / 2});
+    const Lattice all = Lattice::fromPoints(pts);
+    std::vector<char> used(all.numVertices(), 0);
+    for (const auto& t : all.triangles())
+      for (int v : t) used[v] = 1;
+    pts.clear();
+    for (int v = 0; v < all.numVertices(); ++v)
+      if (used[v]) pts.push_back(all.ij(v));
+    coarse = Lattice::fromPoints(pts);
+  }
+  if (coarse.numInterior() == 0) return std::nullopt;
+  return coarse;
+}
+
+Eigen::MatrixX3d restrictPositions(const Lattice& fine, const Eigen::MatrixX3d& fineV,
+                                   const Lattice& coarse) {
+  Eigen::MatrixX3d V(coarse.numVertices(), 3);
+  for (int v = 0; v < coarse.numVertices(); ++v) {
+    const IJ q = coarse.ij(v);
+    const int f = fine.vertex(2 * q.i, 2 * q.j);
+    if (f >= 0)
+      V.row(v) = fineV.row(f);
+    else
+      V.row(v).setZero();
+  }
+  return V;
+}
+
+Eigen::MatrixX3d prolongPositions(const Lattice& coarse, const Eigen::MatrixX3d& coarseV,
+                                  const Lattice& fine) {
+  const int n = fine.numVertices();
+  Eigen::MatrixX3d V = Eigen::MatrixX3d::Zero(n, 3);
+  std::vector<char> known(n, 0);
+  auto coarseAt = [&](int i, int j) {
+    return even(i) && even(j) ? coarse.vertex(i / 2, j / 2) : -1;
+  };
+  for (int v = 0; v < n; ++v) {
+    const IJ q = fine.ij(v);
+    if (const int c = coarseAt(q.i, q.j); c >= 0) {
+      V.row(v) = coarseV.row(c);
+      known[v] = 1;
+      continue;
+    }
+    for (int r = 0; r < 3; ++r) {
+      const IJ d = kRingSteps[r];
+      const int a = coarseAt(q.i + d.i, q.j + d.j), b = coarseAt(q.i - d.i, q.j - d.j);
+      if (a >= 0 && b >= 0) {
+        V.row(v) = 0.5 * (coarseV.row(a) + coarseV.row(b));
+        known[v] = 1;
+        break;
+      }
+    }
+  }
+  // Extrapolate inwards-out: each pass fills the vertices next to filled ones.
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<int> filled;
+    std::vector<Eigen::RowVector3d> value;
+    for (int v = 0; v < n; ++v) {
+      if (known[v]) continue;
+      const IJ q = fine.ij(v);
+      Eigen::RowVector3d sum = Eigen::RowVector3d::Zero(), near = Eigen::RowVector3d::Zero();
+      int count = 0, nearCount = 0;
+      for (const IJ& d : kRingSteps) {
+        const int a = fine.vertex(q.i + d.i, q.j + d.j);
+        if (a < 0 || !known[a]) continue;
+        near += V.row(a);
+        ++nearCount;
+        const int b = fine.vertex(q.i + 2 * d.i, q.j + 2 * d.j);
+        if (b >= 0 && known[b]) {
+          sum += 2.0 * V.row(a) - V.row(b);
+          ++count;
+        }
+      }
+      if (count > 0) {
+        filled.push_back(v);
+        value.push_back(sum / count);
+      } else if (nearCount > 0) {
+        filled.push_back(v);
+        value.push_back(near / nearCount);
+      }
+    }
+    for (size_t k = 0; k < filled.size(); ++k) {
+      V.row(filled[k]) = value[k];
+      known[filled[k]] = 1;
+      changed = true;
+    }
+  }
+  return V;
+}
+
+}  // namespace hexweb::lattice
