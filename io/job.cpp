@@ -115,9 +115,10 @@ void readLattice(const JsonNode& root, JobSpec& job) {
     if (vertices) l.vertices = vertices->toInt(7, kMaxVertices);
     if (edge) l.edge = edge->toPositive();
     if (const auto m = lat->find("margin")) {
+      const std::string expected = "a number of edge lengths in [0, 1000]";
+      if (!m->json().is_number()) m->failValue(expected);
       l.margin = m->toFinite();
-      if (l.margin < 0.0 || l.margin > 1000.0)
-        m->fail("a number of edge lengths in [0, 1000]", describeJson(m->json()));
+      if (l.margin < 0.0 || l.margin > 1000.0) m->failValue(expected);
     }
     return;
   }
@@ -205,6 +206,29 @@ std::string selectionText(const PropertySpec& p) {
   return "every " + std::to_string(p.every) + ", offset " + std::to_string(p.offset);
 }
 
+// The polyline indices two overlapping selections share, e.g. "the polylines with index 4 mod
+// 6": the residue r mod lcm(every1, every2) with r = offset1 (mod every1) and r = offset2
+// (mod every2).
+std::string sharedIndicesText(const PropertySpec& a, const PropertySpec& b) {
+  const long long g = std::gcd(a.every, b.every);
+  const long long m1 = a.every / g, m2 = b.every / g;  // coprime
+  const long long lcm = a.every * m2;
+  if (lcm == 1) return "every polyline";
+  // r = offset1 + every1 t with every1 t = offset2 - offset1 (mod every2), i.e.
+  // m1 t = (offset2 - offset1) / g (mod m2): t = that times the inverse of m1 mod m2.
+  long long r0 = m2, r1 = m1 % m2, s0 = 0, s1 = 1;  // extended Euclid: s1 m1 = r1 (mod m2)
+  while (r1 != 0) {
+    const long long q = r0 / r1;
+    r0 = std::exchange(r1, r0 - q * r1);
+    s0 = std::exchange(s1, s0 - q * s1);
+  }
+  const long long inverse = ((s0 % m2) + m2) % m2;
+  const long long d = (((b.offset - a.offset) / g) % m2 + m2) % m2;
+  const long long t = d * inverse % m2;  // both < m2 <= INT_MAX: no overflow
+  const long long r = (a.offset + a.every * t) % lcm;
+  return "the polylines with index " + std::to_string(r) + " mod " + std::to_string(lcm);
+}
+
 void readProperties(const JsonNode& root, JobSpec& job) {
   const auto props = root.find("properties");
   if (!props) return;
@@ -218,8 +242,9 @@ void readProperties(const JsonNode& root, JobSpec& job) {
                      .toChoice(polylineProperties());
     if (const auto e = p.find("every")) s.every = e->toInt(1, std::numeric_limits<int>::max());
     if (const auto o = p.find("offset"))
-      s.offset =
-          o->toInt(0, s.every - 1, "an integer >= 0 and < every (" + std::to_string(s.every) + ")");
+      s.offset = o->toInt(0, s.every - 1,
+                          "an integer >= 0 and < every (" + std::to_string(s.every) +
+                              (p.has("every") ? "" : ", the default") + ")");
     if (const auto w = p.find("weight")) s.weight = w->toPositive();
 
     for (size_t q = 0; q < job.properties.size(); ++q) {
@@ -236,7 +261,8 @@ void readProperties(const JsonNode& root, JobSpec& job) {
         p.get("property", "")
             .fail("a property compatible with " + other + " (" + o.property + " on family " +
                       std::to_string(o.family) + ", " + selectionText(o) + ")",
-                  "\"" + s.property + "\" on overlapping polylines (" + selectionText(s) + ")");
+                  "\"" + s.property + "\" on overlapping polylines (" + selectionText(s) +
+                      "; both select " + sharedIndicesText(o, s) + ")");
     }
     job.properties.push_back(s);
   }

@@ -5,6 +5,9 @@
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
 #include <cstdio>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -18,6 +21,14 @@
 #include "io/job.h"
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // The solver builds large temporary arrays per level and per iteration. Keep freed memory in
+  // the heap for reuse instead of returning it to the system and faulting fresh pages in again
+  // (measured: 15-20% of a 13k-vertex run on a VM).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
   // OpenCASCADE's translators print statistics on stdout; stdout belongs to --json.
   Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
   CLI::App app{"hexweb — functional webs for freeform architecture (Deng, Pottmann, Wallner 2011)"};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -214,12 +215,12 @@ LoadedJob loadJob(const std::filesystem::path& jobFile) {
   return lj;
 }
 
-void assignProperties(const io::JobSpec& job, lattice::Web& web) {
+void assignProperties(const io::JobSpec& job, lattice::Web& web, int indexScale) {
   web.resetInfo();
   for (const auto& p : job.properties) {
     const auto& pls = web.lattice.polylines(p.family);
     for (size_t k = 0; k < pls.size(); ++k)
-      if (lattice::selectsIndex(pls[k].index, p.every, p.offset)) {
+      if (lattice::selectsIndex(pls[k].index * indexScale, p.every, p.offset)) {
         auto& props = web.info[p.family - 1][k].properties;
         if (std::find(props.begin(), props.end(), p.property) == props.end())
           props.push_back(p.property);
@@ -318,6 +319,30 @@ analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L) {
 
 namespace {
 
+size_t minVerticesFor(const std::string& property) {
+  return property == "horizontal" ? 2 : property == "circular" || property == "planar" ? 4 : 3;
+}
+
+// Every property selects polylines it can apply to on the job's lattice (io::InputError if not).
+void checkSelections(const io::JobSpec& job, const lattice::Lattice& L) {
+  for (size_t k = 0; k < job.properties.size(); ++k) {
+    const auto& p = job.properties[k];
+    const std::string field = "properties[" + std::to_string(k) + "]";
+    const size_t minVertices = minVerticesFor(p.property);
+    const auto pls = selected(L, p.family, p.every, p.offset, minVertices);
+    if (pls.empty())
+      inputError(job, field,
+                 "selects no polyline with at least " + std::to_string(minVertices) +
+                     " vertices on this lattice");
+    if (p.property == "geodesic" &&
+        std::none_of(pls.begin(), pls.end(), [&](const lattice::Polyline* pl) {
+          return std::any_of(pl->vertices.begin(), pl->vertices.end(),
+                             [&](int v) { return L.isInterior(v); });
+        }))
+      inputError(job, field, "the selected polylines have no interior vertex");
+  }
+}
+
 // One level of the solve: the job's terms on `web` (its lattice and positions), solved in place.
 // indexScale: see selected(). With `final`, the fitted planes and circles go into web.info and
 // the job's quality targets may stop the solve.
@@ -371,22 +396,16 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   }
   for (size_t k = 0; k < job.properties.size(); ++k) {
     const auto& p = job.properties[k];
-    const std::string field = "properties[" + std::to_string(k) + "]";
     const std::string label = p.property + " L" + std::to_string(p.family) +
                               (p.every > 1 ? " every " + std::to_string(p.every) : "");
-    const size_t minVertices = p.property == "horizontal"                           ? 2
-                               : p.property == "circular" || p.property == "planar" ? 4
-                                                                                    : 3;
-    auto pls = selected(L, p.family, p.every, p.offset, minVertices, indexScale);
-    if (pls.empty())
-      inputError(job, field,
-                 "selects no polyline with at least " + std::to_string(minVertices) +
-                     " vertices on this lattice");
+    // The job's lattice was checked (checkSelections); a coarse level may select nothing
+    // (every 2nd polyline, offset 1, keeps none of the even ones): the property waits.
+    auto pls = selected(L, p.family, p.every, p.offset, minVerticesFor(p.property), indexScale);
+    if (pls.empty()) continue;
     if (p.property == "geodesic") {
       if (useGeodesicAll) continue;
       auto term = std::make_unique<terms::GeodesicTerm>(L, p.family, pls, geodesicEdge, label);
-      if (term->numBlocks() == 0)
-        inputError(job, field, "the selected polylines have no interior vertex");
+      if (term->numBlocks() == 0) continue;
       term->setNormalizedWeight(p.weight);
       problem.addTerm(std::move(term));
     } else if (p.property == "circular") {
@@ -484,7 +503,9 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   solve::Options opt;
   opt.maxIterations = maxIterations;
   opt.timeLimitS = timeLimitS;
-  opt.functionTolerance = job.solver.functionTolerance;
+  // A coarse level only prepares the next one: once an iteration gains less than 0.1%, go on.
+  opt.functionTolerance =
+      final ? job.solver.functionTolerance : std::max(job.solver.functionTolerance, 1e-3);
   opt.gradientTolerance = job.solver.gradientTolerance;
   opt.stepTolerance = job.solver.stepTolerance;
   opt.initialLambda = job.solver.initialLambda;
@@ -501,7 +522,13 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
     if (targets.empty() || !it.accepted) return true;
     for (int v = 0; v < probe.V.rows(); ++v)
       probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];
-    targetsReached = meetsTargets(analysis::measureQuality(probe, qreq), targets);
+    // The distance figures need closest points of many samples: only once the others hold.
+    analysis::QualityRequest cheap = qreq;
+    cheap.surface = nullptr;
+    cheap.boundary = nullptr;
+    cheap.boundaryCurves.clear();
+    targetsReached = meetsTargets(analysis::measureQuality(probe, cheap), targets) &&
+                     meetsTargets(analysis::measureQuality(probe, qreq), targets);
     return !targetsReached;
   };
   solve::Summary summary = solve::solveLevenbergMarquardt(problem, opt);
@@ -535,9 +562,11 @@ RunResult runJob(const LoadedJob& lj,
   const auto t0 = Clock::now();
   res.initial = initialWeb(lj);
   res.initSeconds = since(t0);
+
   const analysis::QualityRequest qreq = qualityRequest(lj);
   res.initialQuality = analysis::measureQuality(res.initial, qreq);
   res.dof = dofOf(job, res.initial.lattice);
+  checkSelections(job, res.initial.lattice);
 
   // Nested iteration (solver.levels): the chain of coarser lattices, solved coarsest first.
   std::vector<lattice::Lattice> chain{res.initial.lattice};
@@ -558,7 +587,7 @@ RunResult runJob(const LoadedJob& lj,
     level.V =
         carried.rows() ? lattice::prolongPositions(chain[k + 1], carried, chain[k]) : starts[k];
     level.units = res.initial.units;
-    assignProperties(job, level);
+    assignProperties(job, level, 1 << k);
     const double left = job.solver.timeLimitS - since(tSolve);
     const int iters =
         job.solver.coarseIterations > 0 ? job.solver.coarseIterations : job.solver.maxIterations;

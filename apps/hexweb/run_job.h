@@ -47,8 +47,9 @@ LoadedJob loadJob(const std::filesystem::path& jobFile);
 // The lattice of the job's domain with its initial positions and per-polyline properties.
 // Throws io::InputError when the domain cannot be built (e.g. no interior vertex).
 lattice::Web initialWeb(const LoadedJob& job);
-// Sets web.info[*][*].properties from the job's properties.
-void assignProperties(const io::JobSpec& job, lattice::Web& web);
+// Sets web.info[*][*].properties from the job's properties. indexScale: polyline index c of
+// web's lattice is index indexScale·c of the job's lattice (a coarse level of nested iteration).
+void assignProperties(const io::JobSpec& job, lattice::Web& web, int indexScale = 1);
 analysis::QualityRequest qualityRequest(const LoadedJob& job);
 analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L);
 // The vertices of `web` inside `curve` (seen in the curve's best-fit plane) that make up whole

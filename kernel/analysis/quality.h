@@ -48,7 +48,7 @@ struct QualityRequest {
   std::array<std::vector<int>, 3> fairingOrders;
   const reference::Surface* surface = nullptr;
   const reference::BoundaryCurve* boundary = nullptr;
-  int boundarySamples = 2000;
+  int boundarySamples = 8000;
   // The curve is to lie on the web surface (boundary mode "on-web", the paper's f_bdry), not
   // along the web's boundary polyline.
   bool boundaryOnWeb = false;

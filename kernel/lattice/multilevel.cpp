@@ -75,39 +75,46 @@ Eigen::MatrixX3d prolongPositions(const Lattice& coarse, const Eigen::MatrixX3d&
       }
     }
   }
-  // Extrapolate inwards-out: each pass fills the vertices next to filled ones.
+  // Extrapolate outwards: each pass fills the vertices with a filled neighbour and a filled
+  // second neighbour on the same lattice line (2a − b, averaged over the lines that have them).
+  // Only when no vertex can be filled so, the ones next to filled vertices take their average.
   for (bool changed = true; changed;) {
     changed = false;
-    std::vector<int> filled;
-    std::vector<Eigen::RowVector3d> value;
-    for (int v = 0; v < n; ++v) {
-      if (known[v]) continue;
-      const IJ q = fine.ij(v);
-      Eigen::RowVector3d sum = Eigen::RowVector3d::Zero(), near = Eigen::RowVector3d::Zero();
-      int count = 0, nearCount = 0;
-      for (const IJ& d : kRingSteps) {
-        const int a = fine.vertex(q.i + d.i, q.j + d.j);
-        if (a < 0 || !known[a]) continue;
-        near += V.row(a);
-        ++nearCount;
-        const int b = fine.vertex(q.i + 2 * d.i, q.j + 2 * d.j);
-        if (b >= 0 && known[b]) {
-          sum += 2.0 * V.row(a) - V.row(b);
-          ++count;
+    for (const bool average : {false, true}) {
+      std::vector<int> filled;
+      std::vector<Eigen::RowVector3d> value;
+      for (int v = 0; v < n; ++v) {
+        if (known[v]) continue;
+        const IJ q = fine.ij(v);
+        Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+        int count = 0;
+        for (const IJ& d : kRingSteps) {
+          const int a = fine.vertex(q.i + d.i, q.j + d.j);
+          if (a < 0 || !known[a]) continue;
+          if (average) {
+            sum += V.row(a);
+            ++count;
+            continue;
+          }
+          const int b = fine.vertex(q.i + 2 * d.i, q.j + 2 * d.j);
+          if (b >= 0 && known[b]) {
+            sum += 2.0 * V.row(a) - V.row(b);
+            ++count;
+          }
+        }
+        if (count > 0) {
+          filled.push_back(v);
+          value.push_back(sum / count);
         }
       }
-      if (count > 0) {
-        filled.push_back(v);
-        value.push_back(sum / count);
-      } else if (nearCount > 0) {
-        filled.push_back(v);
-        value.push_back(near / nearCount);
+      for (size_t k = 0; k < filled.size(); ++k) {
+        V.row(filled[k]) = value[k];
+        known[filled[k]] = 1;
       }
-    }
-    for (size_t k = 0; k < filled.size(); ++k) {
-      V.row(filled[k]) = value[k];
-      known[filled[k]] = 1;
-      changed = true;
+      if (!filled.empty()) {
+        changed = true;
+        break;  // after an extrapolating pass, try extrapolating again first
+      }
     }
   }
   return V;

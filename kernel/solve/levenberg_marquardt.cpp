@@ -36,37 +36,57 @@ class NormalEquations {
  public:
   explicit NormalEquations(const Problem& problem) : problem_(problem) {
     const int n = problem.numVariables();
-    std::vector<std::vector<int>> rowsOfCol(n);
-    for (int c = 0; c < n; ++c) rowsOfCol[c].push_back(c);
-    auto addPair = [&](int a, int b) {
-      if (a > b) std::swap(a, b);
-      rowsOfCol[b].push_back(a);
+    // The upper triangle's pattern, column by column: every pair a <= b of a static term's
+    // block, every declared pair of a dynamic term, and the diagonal. Two passes (count, then
+    // fill a flat array) and a sort per column; no per-column vectors, no triplets.
+    std::vector<std::vector<std::pair<int, int>>> declared(problem.terms().size());
+    for (size_t k = 0; k < problem.terms().size(); ++k)
+      if (problem.terms()[k]->dynamic()) problem.terms()[k]->potentialPairs(declared[k]);
+    auto forEachPair = [&](auto&& f) {
+      for (size_t k = 0; k < problem.terms().size(); ++k) {
+        const Term& t = *problem.terms()[k];
+        if (t.dynamic()) {
+          // Its current blocks are among the declared pairs (layout() checks).
+          for (const auto& [a, b] : declared[k]) f(std::min(a, b), std::max(a, b));
+          continue;
+        }
+        for (int b = 0; b < t.numBlocks(); ++b) {
+          const int* c = t.cols(b);
+          const int m = t.numCols(b);
+          for (int p = 0; p < m; ++p)
+            for (int q = p + 1; q < m; ++q) f(std::min(c[p], c[q]), std::max(c[p], c[q]));
+        }
+      }
     };
-    std::vector<std::pair<int, int>> pairs;
-    for (const auto& t : problem.terms()) {
-      // A dynamic term declares every pair its blocks may couple; its current blocks are among
-      // them (layout() checks), so listing them again would only add duplicates.
-      for (int b = 0; b < (t->dynamic() ? 0 : t->numBlocks()); ++b) {
-        const int* c = t->cols(b);
-        for (int p = 0; p < t->numCols(b); ++p)
-          for (int q = p + 1; q < t->numCols(b); ++q) addPair(c[p], c[q]);
+    std::vector<int> start(n + 1, 0);
+    for (int c = 0; c < n; ++c) start[c + 1] = 1;  // the diagonal
+    forEachPair([&](int, int b) { ++start[b + 1]; });
+    for (int c = 0; c < n; ++c) start[c + 1] += start[c];
+    std::vector<int> rows(start[n]);
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int c = 0; c < n; ++c) rows[fill[c]++] = c;
+    forEachPair([&](int a, int b) { rows[fill[b]++] = a; });
+    std::vector<int> unique(n, 0);
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, 512), [&](const tbb::blocked_range<int>& rg) {
+      for (int c = rg.begin(); c < rg.end(); ++c) {
+        int* b = rows.data() + start[c];
+        int* e = rows.data() + start[c + 1];
+        std::sort(b, e);
+        unique[c] = static_cast<int>(std::unique(b, e) - b);
       }
-      if (t->dynamic()) {
-        pairs.clear();
-        t->potentialPairs(pairs);
-        for (const auto& [a, b] : pairs) addPair(a, b);
-      }
-    }
-    std::vector<Eigen::Triplet<double>> trip;
-    for (int c = 0; c < n; ++c) {
-      auto& rows = rowsOfCol[c];
-      std::sort(rows.begin(), rows.end());
-      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-      for (int r : rows) trip.emplace_back(r, c, 0.0);
-    }
+    });
+    long nnz = 0;
+    for (int c = 0; c < n; ++c) nnz += unique[c];
     H_.resize(n, n);
-    H_.setFromTriplets(trip.begin(), trip.end());
-    H_.makeCompressed();
+    H_.resizeNonZeros(nnz);
+    int* outer = H_.outerIndexPtr();
+    int* inner = H_.innerIndexPtr();
+    outer[0] = 0;
+    for (int c = 0; c < n; ++c) {
+      std::copy(rows.data() + start[c], rows.data() + start[c] + unique[c], inner + outer[c]);
+      outer[c + 1] = outer[c] + unique[c];
+    }
+    std::fill(H_.valuePtr(), H_.valuePtr() + nnz, 0.0);
     diagPos_.resize(n);
     for (int c = 0; c < n; ++c) diagPos_[c] = find(c, c);
     buffers_.resize(problem.terms().size());
@@ -94,13 +114,28 @@ class NormalEquations {
       for (int b = rg.begin(); b < rg.end(); ++b) {
         const int* c = t.cols(b);
         const int m = t.numCols(b);
-        for (int p = 0; p < m; ++p)
-          for (int q = 0; q < m; ++q) {
+        const int* inner = H_.innerIndexPtr();
+        for (int q = 0; q < m; ++q) {
+          int previous = -2;  // slot of (c[p-1], c[q])
+          for (int p = 0; p < m; ++p) {
             int& slot = tb.pos[tb.pOffset[b] + p * m + q];
-            slot = c[p] <= c[q] ? find(c[p], c[q]) : -1;
-            if (c[p] <= c[q] && slot < 0)
+            if (c[p] > c[q]) {
+              slot = -1;
+              previous = -2;
+              continue;
+            }
+            // A vertex's x, y, z are consecutive columns and, in column c[q], consecutive
+            // rows: one search per vertex instead of three.
+            if (p > 0 && previous >= 0 && c[p] == c[p - 1] + 1 &&
+                previous + 1 < H_.outerIndexPtr()[c[q] + 1] && inner[previous + 1] == c[p])
+              slot = previous + 1;
+            else
+              slot = find(c[p], c[q]);
+            if (slot < 0)
               throw std::logic_error(t.name() + ": block couples a pair it did not declare");
+            previous = slot;
           }
+        }
       }
     });
   }
@@ -280,7 +315,7 @@ class StepSolver {
   bool pcg_;
   double tolerance_;
   int maxIterations_;
-  SparseCholesky direct_, precond_;
+  SparseCholesky direct_{true}, precond_{false};
   Eigen::SparseMatrix<double> P_;
   std::vector<int> keep_;
 };

@@ -10,9 +10,9 @@ namespace hexweb::solve {
 struct SparseCholesky::Impl {
   cholmod_common c;
   cholmod_factor* L = nullptr;
-  Impl() {
+  explicit Impl(bool supernodal) {
     cholmod_start(&c);
-    c.supernodal = CHOLMOD_SUPERNODAL;
+    c.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_AUTO;
     c.final_asis = 1;
     c.quick_return_if_not_posdef = 1;
     c.print = 0;
@@ -41,7 +41,7 @@ struct SparseCholesky::Impl {
   }
 };
 
-SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+SparseCholesky::SparseCholesky(bool supernodal) : impl_(std::make_unique<Impl>(supernodal)) {}
 SparseCholesky::~SparseCholesky() = default;
 
 bool SparseCholesky::analyze(const Eigen::SparseMatrix<double>& upper) {

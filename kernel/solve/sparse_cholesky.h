@@ -11,7 +11,11 @@ namespace hexweb::solve {
 
 class SparseCholesky {
  public:
-  SparseCholesky();
+  // supernodal: always CHOLMOD's supernodal factorization (dense fronts through BLAS, for
+  // factors with much fill); otherwise CHOLMOD chooses (simplicial for nearly block-diagonal
+  // matrices such as the PCG preconditioner, whose tiny fronts the supernodal code handles
+  // badly in its triangular solves).
+  explicit SparseCholesky(bool supernodal = true);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;

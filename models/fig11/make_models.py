@@ -3,8 +3,7 @@
 
 Closed-form shapes, written as OBJ triangle meshes and JSON curves with fixed precision, so the
 files are the same on every run. Units: metres. Run from anywhere:
-    python3 models/fig11/make_models.py [--shell-curve-only | --lift-fig01 SHELL.obj]
-The Fig. 1 shell needs hexweb itself (see make_models.sh).
+    python3 models/fig11/make_models.py
 """
 import json
 import math
@@ -60,16 +59,12 @@ def fig07_curve(n=480):
     return pts
 
 
-# The curve through which hexweb finds the Fig. 1 shell (make_models.sh): 36 x 28 m, gently
-# saddled at the rim.
-def fig01_shell_curve(n=480):
-    pts = []
-    for k in range(n):
-        t = 2 * math.pi * k / n
-        r = 1 + 0.06 * math.cos(4 * t)
-        pts.append((18 * r * math.cos(t), 14 * r * math.sin(t),
-                    1.8 * math.cos(2 * t) - 0.8 * math.sin(t)))
-    return pts
+# Fig. 1: a pavilion shell 44 x 34 m, 7.5 m high, an elliptic dome rising towards +x with a
+# slight wave along it. (A surface of mixed curvature would not carry a geodesic web: paper Sec. 1.)
+def fig01_shell(s, t):
+    x, y = 44.0 * (s - 0.5), 34.0 * (t - 0.5)
+    q = (x / 26.0) ** 2 + (y / 20.0) ** 2
+    return (x, y, 7.5 * (1 - q) * (1 + 0.12 * x / 22) + 0.4 * math.sin(0.15 * x) * (1 - q))
 
 
 # Fig. 9: a tower of cylinder topology, 36 m high, waisted and twisted, elliptic in plan.
@@ -144,26 +139,22 @@ def lift_onto(mesh_path, curve):
     return out
 
 
-# Fig. 1: the boundary on the shell: an ellipse 30 x 22 m turned by 12 degrees.
-def fig01_curve_plan(n=400):
-    pts, a = [], math.radians(12)
+# Fig. 1: the boundary in plan, a three-lobed oval 36 x 27 m (lifted onto the shell).
+def fig01_curve_plan(n=480):
+    pts = []
     for k in range(n):
         t = 2 * math.pi * k / n
-        x, y = 15 * math.cos(t), 11 * math.sin(t)
-        pts.append((x * math.cos(a) - y * math.sin(a), x * math.sin(a) + y * math.cos(a), 0.0))
+        r = 1 + 0.06 * math.cos(3 * t + 0.5)
+        pts.append((17 * r * math.cos(t), 12.5 * r * math.sin(t), 0.0))
     return pts
 
 
 def main():
-    if len(sys.argv) == 3 and sys.argv[1] == "--lift-fig01":
-        write_curve(os.path.join(SURF, "fig01_boundary.json"),
-                    lift_onto(sys.argv[2], fig01_curve_plan()),
-                    "Fig. 1 boundary: an ellipse 30 x 22 m turned by 12 deg, on fig01_shell.obj")
-        return
-    write_curve(os.path.join(SURF, "fig01_shell_curve.json"), fig01_shell_curve(),
-                "the curve hexweb spans the Fig. 1 shell with (models/fig11/make_models.sh)")
-    if len(sys.argv) == 2 and sys.argv[1] == "--shell-curve-only":
-        return
+    V, F = grid_mesh(fig01_shell, 110, 85)
+    shell = os.path.join(SURF, "fig01_shell.obj")
+    write_obj(shell, V, F, "Fig. 1 shell: pavilion 44 x 34 m, 7.5 m high (elliptic dome)")
+    write_curve(os.path.join(SURF, "fig01_boundary.json"), lift_onto(shell, fig01_curve_plan()),
+                "Fig. 1 boundary: three-lobed oval 34 x 25 m in plan, on fig01_shell.obj")
     write_curve(os.path.join(SURF, "fig07_boundary.json"), fig07_curve(),
                 "Fig. 7/8 boundary curve (Example 5): three-lobed oval 30 x 21 m, 3.5 m up and down")
     V, F = grid_mesh(fig09_tower, 160, 72, periodic_u=True)

@@ -318,6 +318,58 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(r.code, 2) << r.err;
 }
 
+// Properties that cannot apply to the job's lattice or reference (issue 3): exit code 2, a
+// message naming the job file and the field, and no output folder.
+TEST(Cli, PropertiesThatCannotApplyExitTwoAndWriteNothing) {
+  TempDir d;
+  writeWaveObj(d / "wave.obj");
+  const std::string dome = (kModels / "surfaces" / "dome.igs").string();
+  struct Case {
+    std::string name, content;
+    std::vector<std::string> expect;  // substrings of the message
+  };
+  const std::vector<Case> cases = {
+      // A 3 x 3 parallelogram: every family-1 polyline has 3 vertices, a circle needs 4.
+      {"short.json",
+       R"({ "format": "hexweb-job/1", "reference": { "surface": "wave.obj" },
+            "lattice": { "domain": "parallelogram", "size": [3, 3] },
+            "properties": [ { "family": 2, "property": "geodesic" },
+                            { "family": 1, "property": "circular" } ] })",
+       {"short.json: properties[1]: ", "selects no polyline with at least 4 vertices"}},
+      // A cylinder lattice needs a reference with two boundary loops; the dome is a disk.
+      {"cylinder.json",
+       R"({ "format": "hexweb-job/1", "reference": { "surface": ")" + dome + R"(" },
+            "lattice": { "domain": "cylinder", "size": [12, 4] } })",
+       {"cylinder.json: lattice.domain: ", "two boundary loops", "dome.igs has 1"}},
+      {"every0.json",
+       R"({ "format": "hexweb-job/1", "reference": { "surface": "wave.obj" },
+            "lattice": { "vertices": 300 },
+            "properties": [ { "family": 1, "property": "planar", "every": 0 } ] })",
+       {"every0.json: properties[0].every: expected an integer >= 1, got 0"}},
+      {"family4.json",
+       R"({ "format": "hexweb-job/1", "reference": { "surface": "wave.obj" },
+            "lattice": { "vertices": 300 },
+            "properties": [ { "family": 4, "property": "planar" } ] })",
+       {"family4.json: properties[0].family: expected 1, 2 or 3, got 4"}},
+      {"hv.json",
+       R"({ "format": "hexweb-job/1", "reference": { "surface": "wave.obj" },
+            "lattice": { "vertices": 300 },
+            "properties": [ { "family": 3, "property": "horizontal", "every": 4 },
+                            { "family": 3, "property": "vertical", "every": 2 } ] })",
+       {"hv.json: properties[1].property: expected a property compatible with properties[0] "
+        "(horizontal on family 3, every 4, offset 0), got \"vertical\" on overlapping polylines "
+        "(every 2, offset 0; both select the polylines with index 0 mod 4)"}},
+  };
+  for (const auto& c : cases) {
+    write(d / c.name, c.content);
+    const Result r = runHexweb("run " + (d / c.name).string() + " -o " + (d / "out").string());
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.err;
+    for (const auto& e : c.expect)
+      EXPECT_NE(r.err.find(e), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(d / "out")) << c.name;
+  }
+}
+
 // The same job format, untouched, on bundled surfaces of every reference format (a new user's
 // first try): thresholds of the paper's Fig. 11 row "4, 6" met, the optimizer improves the
 // initial web, and planarity/fairness agree with an independent recomputation.

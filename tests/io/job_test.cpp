@@ -246,6 +246,60 @@ TEST_F(JobTest, DuplicateKeyIsAnError) {
               HasSubstr("job.json: properties[1].family: expected each key once"));
 }
 
+TEST_F(JobTest, NewKeysOfNestedIterationOnWebBoundaryAndTrimParse) {
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step", "boundary": "curves/edge.json"},
+      "lattice": {"domain": "footprint", "edge": 0.5, "margin": 2.5},
+      "boundary": {"mode": "on-web", "samples": 300, "trim": true},
+      "solver": {"levels": 3, "coarse_iterations": 40}})"));
+  EXPECT_EQ(job.lattice.margin, 2.5);
+  EXPECT_EQ(job.boundary.mode, "on-web");
+  EXPECT_EQ(job.boundary.samples, 300);
+  EXPECT_TRUE(job.boundary.trim);
+  EXPECT_EQ(job.solver.levels, 3);
+  EXPECT_EQ(job.solver.coarseIterations, 40);
+  // The bounds themselves are fine.
+  const JobSpec edges = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"vertices": 100, "margin": 1000}, "solver": {"levels": 8}})"));
+  EXPECT_EQ(edges.lattice.margin, 1000.0);
+  EXPECT_EQ(edges.solver.levels, 8);
+  EXPECT_EQ(parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"vertices": 100, "margin": 0}, "solver": {"levels": 1}})"))
+                .lattice.margin,
+            0.0);
+}
+
+TEST_F(JobTest, OnWebBoundaryWithReferenceToWebNeedsNoMargin) {
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step", "boundary": "surface-boundary"},
+      "lattice": {"vertices": 500},
+      "proximity": {"mode": "reference-to-web"},
+      "boundary": {"mode": "on-web"}})"));
+  EXPECT_EQ(job.proximity.mode, "reference-to-web");
+  EXPECT_EQ(job.boundary.mode, "on-web");
+  EXPECT_EQ(job.lattice.margin, 0.0);
+  EXPECT_FALSE(job.boundary.trim);
+}
+
+// Combinations that can hold on one polyline at once stay allowed: horizontal is planar, a
+// geodesic can be circular (paper), and one property on intersecting selections only repeats.
+TEST_F(JobTest, CompatiblePropertiesOnTheSamePolylinesParse) {
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step"}, "lattice": {"vertices": 500},
+      "properties": [{"family": 1, "property": "planar"},
+                     {"family": 1, "property": "horizontal", "every": 2},
+                     {"family": 2, "property": "geodesic"},
+                     {"family": 2, "property": "circular", "every": 3},
+                     {"family": 3, "property": "planar", "every": 2},
+                     {"family": 3, "property": "planar", "every": 3},
+                     {"family": 3, "property": "vertical", "every": 4, "offset": 1},
+                     {"family": 1, "property": "vertical", "every": 2, "offset": 1},
+                     {"family": 2, "property": "horizontal", "every": 6, "offset": 1}]})"));
+  EXPECT_EQ(job.properties.size(), 9u);
+}
+
 // One bad job: a change to the full job and the message it must give (after "job.json: ").
 struct BadJob {
   const char* label;
@@ -287,6 +341,8 @@ const BadJob kBadJobs[] = {
     {"unknown_export_key", [](J& j) { j["export"]["colour"] = true; }, "export.colour: "},
     {"family_out_of_range", [](J& j) { j["properties"][1]["family"] = 4; },
      "properties[1].family: expected 1, 2 or 3, got 4"},
+    {"family_zero", [](J& j) { j["properties"][0]["family"] = 0; },
+     "properties[0].family: expected 1, 2 or 3, got 0"},
     {"family_string", [](J& j) { j["properties"][0]["family"] = "1"; },
      "properties[0].family: expected 1, 2 or 3, got \"1\""},
     {"family_fraction", [](J& j) { j["properties"][0]["family"] = 1.5; },
@@ -302,6 +358,14 @@ const BadJob kBadJobs[] = {
      "properties[1].offset: expected an integer >= 0 and < every (4), got 4"},
     {"offset_negative", [](J& j) { j["properties"][1]["offset"] = -1; },
      "properties[1].offset: expected an integer >= 0 and < every (4), got -1"},
+    {"every_negative", [](J& j) { j["properties"][1]["every"] = -4; },
+     "properties[1].every: expected an integer >= 1, got -4"},
+    {"every_fraction", [](J& j) { j["properties"][1]["every"] = 2.5; },
+     "properties[1].every: expected an integer >= 1, got 2.5"},
+    {"offset_above_every", [](J& j) { j["properties"][1]["offset"] = 7; },
+     "properties[1].offset: expected an integer >= 0 and < every (4), got 7"},
+    {"offset_without_every", [](J& j) { j["properties"][0]["offset"] = 1; },
+     "properties[0].offset: expected an integer >= 0 and < every (1, the default), got 1"},
     {"weight_negative", [](J& j) { j["properties"][1]["weight"] = -2; },
      "properties[1].weight: expected a finite number > 0, got -2"},
     {"weight_zero", [](J& j) { j["proximity"]["weight"] = 0; },
@@ -322,7 +386,35 @@ const BadJob kBadJobs[] = {
      },
      "properties[1].property: expected a property compatible with properties[0] (vertical on "
      "family 2, every 2, offset 0), got \"horizontal\" on overlapping polylines (every 3, offset "
-     "1)"},
+     "1; both select the polylines with index 4 mod 6)"},
+    {"vertical_on_horizontal_polylines",
+     [](J& j) {
+       j["properties"] = J::parse(R"([{"family": 1, "property": "planar"},
+                                      {"family": 3, "property": "horizontal", "every": 4},
+                                      {"family": 2, "property": "vertical"},
+                                      {"family": 3, "property": "vertical", "every": 2}])");
+     },
+     "properties[3].property: expected a property compatible with properties[1] (horizontal on "
+     "family 3, every 4, offset 0), got \"vertical\" on overlapping polylines (every 2, offset 0; "
+     "both select the polylines with index 0 mod 4)"},
+    {"vertical_on_all_horizontal_polylines",
+     [](J& j) {
+       j["properties"] = J::parse(R"([{"family": 1, "property": "horizontal"},
+                                      {"family": 1, "property": "vertical"}])");
+     },
+     "properties[1].property: expected a property compatible with properties[0] (horizontal on "
+     "family 1, every 1, offset 0), got \"vertical\" on overlapping polylines (every 1, offset 0; "
+     "both select every polyline)"},
+    {"horizontal_vertical_offsets_meet",
+     [](J& j) {
+       j["properties"] = J::parse(R"([{"family": 2, "property": "horizontal", "every": 4,
+                                       "offset": 3},
+                                      {"family": 2, "property": "vertical", "every": 6,
+                                       "offset": 1}])");
+     },
+     "properties[1].property: expected a property compatible with properties[0] (horizontal on "
+     "family 2, every 4, offset 3), got \"vertical\" on overlapping polylines (every 6, offset 1; "
+     "both select the polylines with index 7 mod 12)"},
     {"repeated_property",
      [](J& j) { j["properties"].push_back(J::parse(R"({"family": 1, "property": "planar"})")); },
      "properties[2]: expected one entry per family, property and selection, got a repeat of "
@@ -379,6 +471,25 @@ const BadJob kBadJobs[] = {
     {"triangle_with_vertices",
      [](J& j) { j["lattice"] = J::parse(R"({"domain": "triangle", "size": [5], "vertices": 9})"); },
      "lattice.vertices: expected no vertices for domain \"triangle\" (use size)"},
+    {"margin_negative", [](J& j) { j["lattice"]["margin"] = -0.5; },
+     "lattice.margin: expected a number of edge lengths in [0, 1000], got -0.5"},
+    {"margin_too_large", [](J& j) { j["lattice"]["margin"] = 1001; },
+     "lattice.margin: expected a number of edge lengths in [0, 1000], got 1001"},
+    {"margin_string", [](J& j) { j["lattice"]["margin"] = "2"; },
+     "lattice.margin: expected a number of edge lengths in [0, 1000], got \"2\""},
+    {"margin_bool", [](J& j) { j["lattice"]["margin"] = true; },
+     "lattice.margin: expected a number of edge lengths in [0, 1000], got true"},
+    {"margin_on_parallelogram",
+     [](J& j) {
+       j["lattice"] = J::parse(R"({"domain": "parallelogram", "size": [10, 8], "margin": 2})");
+     },
+     "lattice.margin: expected no margin for domain \"parallelogram\" (it is for "
+     "\"footprint\"), got 2"},
+    {"margin_on_cylinder",
+     [](J& j) {
+       j["lattice"] = J::parse(R"({"domain": "cylinder", "size": [12, 4], "margin": 0})");
+     },
+     "lattice.margin: expected no margin for domain \"cylinder\" (it is for \"footprint\"), got 0"},
     {"footprint_with_size",
      [](J& j) {
        j["lattice"]["size"] = {3, 4};
@@ -391,6 +502,28 @@ const BadJob kBadJobs[] = {
      "proximity.mode: expected one of \"web-to-reference\" or \"reference-to-web\", got \"both\""},
     {"proximity_samples_wrong_mode", [](J& j) { j["proximity"]["samples"] = 100; },
      "proximity.samples: expected no samples for mode \"web-to-reference\""},
+    {"boundary_samples_tangent",
+     [](J& j) {
+       j["boundary"]["mode"] = "tangent";
+       j["boundary"]["samples"] = 200;
+     },
+     "boundary.samples: expected no samples for mode \"tangent\" (they are for \"closest\" and "
+     "\"on-web\"), got 200"},
+    {"boundary_samples_zero",
+     [](J& j) {
+       j["boundary"]["mode"] = "on-web";
+       j["boundary"]["samples"] = 0;
+     },
+     "boundary.samples: expected an integer in [1, 10000000], got 0"},
+    {"boundary_samples_string", [](J& j) { j["boundary"]["samples"] = "400"; },
+     "boundary.samples: expected an integer in [1, 10000000], got \"400\""},
+    {"boundary_trim_string", [](J& j) { j["boundary"]["trim"] = "yes"; },
+     "boundary.trim: expected true or false, got \"yes\""},
+    {"boundary_trim_number", [](J& j) { j["boundary"]["trim"] = 1; },
+     "boundary.trim: expected true or false, got 1"},
+    {"unknown_boundary_key", [](J& j) { j["boundary"]["trimmed"] = true; },
+     "boundary.trimmed: expected one of the keys mode, weight, samples or trim, got unknown key "
+     "\"trimmed\""},
     {"boundary_mode", [](J& j) { j["boundary"]["mode"] = "nearest"; },
      "boundary.mode: expected one of \"closest\", \"tangent\" or \"on-web\", got \"nearest\""},
     {"init_method", [](J& j) { j["init"]["method"] = "random"; },
@@ -470,6 +603,22 @@ const BadJob kBadJobs[] = {
      "solver.time_limit_s: expected a finite number > 0, got -5"},
     {"solver_tolerance", [](J& j) { j["solver"]["function_tolerance"] = "small"; },
      "solver.function_tolerance: expected a finite number > 0, got \"small\""},
+    {"solver_levels_zero", [](J& j) { j["solver"]["levels"] = 0; },
+     "solver.levels: expected an integer in [1, 8], got 0"},
+    {"solver_levels_nine", [](J& j) { j["solver"]["levels"] = 9; },
+     "solver.levels: expected an integer in [1, 8], got 9"},
+    {"solver_levels_string", [](J& j) { j["solver"]["levels"] = "2"; },
+     "solver.levels: expected an integer in [1, 8], got \"2\""},
+    {"solver_levels_fraction", [](J& j) { j["solver"]["levels"] = 2.5; },
+     "solver.levels: expected an integer in [1, 8], got 2.5"},
+    {"solver_coarse_iterations_zero", [](J& j) { j["solver"]["coarse_iterations"] = 0; },
+     "solver.coarse_iterations: expected an integer in [1, 100000000], got 0"},
+    {"solver_coarse_iterations_negative", [](J& j) { j["solver"]["coarse_iterations"] = -3; },
+     "solver.coarse_iterations: expected an integer in [1, 100000000], got -3"},
+    {"solver_coarse_iterations_string", [](J& j) { j["solver"]["coarse_iterations"] = "50"; },
+     "solver.coarse_iterations: expected an integer in [1, 100000000], got \"50\""},
+    {"unknown_solver_key", [](J& j) { j["solver"]["level"] = 2; },
+     "solver.level: expected one of the keys max_iterations"},
     {"export_step_string", [](J& j) { j["export"]["step"] = "yes"; },
      "export.step: expected true or false, got \"yes\""},
     {"export_profile_depth", [](J& j) { j["export"]["profiles"]["depth"] = 0; },

@@ -1,1 +1,2 @@
 hexweb_add_test(test_analysis SOURCES analysis_test.cpp LIBS hexweb_analysis)
+hexweb_add_test(test_quality SOURCES quality_test.cpp LIBS hexweb_analysis hexweb_reference)

@@ -1,1 +1,3 @@
 hexweb_add_test(test_lattice SOURCES lattice_test.cpp LIBS hexweb_lattice)
+hexweb_add_test(test_multilevel SOURCES multilevel_test.cpp LIBS hexweb_lattice hexweb_analysis)
+hexweb_add_test(test_footprint SOURCES footprint_test.cpp LIBS hexweb_lattice)

@@ -1,2 +1,4 @@
 hexweb_add_test(test_terms SOURCES terms_test.cpp geodesic_circular_test.cpp
                 LIBS hexweb_terms hexweb_reference hexweb_analysis)
+hexweb_add_test(test_curve_on_web SOURCES curve_on_web_test.cpp
+                LIBS hexweb_terms hexweb_reference hexweb_lattice)

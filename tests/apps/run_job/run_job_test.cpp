@@ -1,0 +1,207 @@
+// The job pipeline's trimming (trimToCurve) and nested iteration (solver.levels) through
+// hexweb_app, without the command line.
+#include "apps/hexweb/run_job.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "kernel/lattice/multilevel.h"
+#include "tests/io/temp_dir.h"
+
+using namespace hexweb;
+
+namespace {
+
+// A flat parallelogram web in a tilted plane: (i + j/2, j·√3/2) on the axes a, b.
+const Eigen::Vector3d kA = Eigen::Vector3d(1.0, 0.0, 0.3).normalized();
+const Eigen::Vector3d kB = Eigen::Vector3d(0.0, 1.0, -0.2).normalized();
+const Eigen::Vector3d kO(-2.0, 1.0, 0.5);
+
+Eigen::Vector3d onPlane(double u, double v) { return kO + u * kA + v * kB; }
+
+lattice::Web tiltedParallelogram(int n) {
+  lattice::Web web;
+  web.lattice = lattice::Lattice::parallelogram(n, n);
+  web.V.resize(web.lattice.numVertices(), 3);
+  for (int v = 0; v < web.lattice.numVertices(); ++v) {
+    const auto p = web.lattice.ij(v);
+    web.V.row(v) = onPlane(p.i + 0.5 * p.j, 0.8660254037844386 * p.j).transpose();
+  }
+  web.resetInfo();
+  return web;
+}
+
+// (u, v) of a point of the plane (kA, kB are not orthogonal: solve).
+Eigen::Vector2d planeCoords(const Eigen::Vector3d& p) {
+  Eigen::Matrix<double, 3, 2> M;
+  M << kA, kB;
+  return M.colPivHouseholderQr().solve(p - kO);
+}
+
+io::JobSpec trimJob() {
+  io::JobSpec job;
+  job.file = "trim_test.json";
+  job.name = "trim-test";
+  job.properties.push_back({1, "geodesic", 2, 0, 1.0});
+  job.properties.push_back({3, "planar", 3, 1, 1.0});
+  return job;
+}
+
+}  // namespace
+
+TEST(TrimToCurve, KeepsTheWholeTrianglesInsideTheCircle) {
+  const lattice::Web web = [] {
+    lattice::Web w = tiltedParallelogram(24);
+    for (auto& info : w.info[2]) info.plane = lattice::Plane{};  // a fit, to be dropped
+    return w;
+  }();
+  const Eigen::Vector2d c(13.0, 9.0);
+  const double r = 7.3;
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k < 180; ++k) {
+    const double t = 2.0 * M_PI * k / 180;
+    pts.push_back(onPlane(c.x() + r * std::cos(t), c.y() + r * std::sin(t)));
+  }
+  const reference::BoundaryCurve curve(pts, true);
+  const io::JobSpec job = trimJob();
+  const lattice::Web out = app::trimToCurve(job, web, curve);
+  // The polygon's inradius: a safe "inside".
+  const double rin = r * std::cos(M_PI / 180);
+  auto inside = [&](const Eigen::Vector3d& p) { return (planeCoords(p) - c).norm() < rin; };
+
+  ASSERT_GT(out.lattice.numVertices(), 0);
+  std::set<std::pair<int, int>> kept;
+  for (int v = 0; v < out.lattice.numVertices(); ++v) {
+    const auto q = out.lattice.ij(v);
+    kept.insert({q.i, q.j});
+    const int f = web.lattice.vertex(q.i, q.j);
+    ASSERT_GE(f, 0);
+    EXPECT_EQ(out.V.row(v), web.V.row(f)) << "positions carried by (i,j)";
+    EXPECT_LT((planeCoords(out.V.row(v).transpose()) - c).norm(), r)
+        << "kept vertex (" << q.i << "," << q.j << ") outside the circle";
+  }
+  // Every lattice triangle with its three vertices inside is kept, as a triangle.
+  std::set<std::array<int, 3>> outTris;
+  for (const auto& t : out.lattice.triangles()) {
+    std::array<int, 3> key;
+    for (int k = 0; k < 3; ++k)
+      key[k] = web.lattice.vertex(out.lattice.ij(t[k]).i, out.lattice.ij(t[k]).j);
+    outTris.insert(key);
+  }
+  int insideTriangles = 0;
+  for (const auto& t : web.lattice.triangles()) {
+    if (!(inside(web.V.row(t[0]).transpose()) && inside(web.V.row(t[1]).transpose()) &&
+          inside(web.V.row(t[2]).transpose())))
+      continue;
+    ++insideTriangles;
+    EXPECT_TRUE(outTris.count(t)) << "inside triangle " << t[0] << "," << t[1] << "," << t[2];
+  }
+  EXPECT_GT(insideTriangles, 100);
+  EXPECT_EQ(static_cast<int>(out.lattice.triangles().size()), insideTriangles);
+  // Properties re-assigned to the new polylines (by lattice index), fits dropped.
+  for (int r2 = 1; r2 <= 3; ++r2) {
+    const auto& pls = out.lattice.polylines(r2);
+    ASSERT_EQ(out.info[r2 - 1].size(), pls.size()) << "family " << r2;
+    for (size_t k = 0; k < pls.size(); ++k) {
+      const auto& props = out.info[r2 - 1][k].properties;
+      const bool want = (r2 == 1 && lattice::selectsIndex(pls[k].index, 2, 0)) ||
+                        (r2 == 3 && lattice::selectsIndex(pls[k].index, 3, 1));
+      EXPECT_EQ(props.size(), want ? 1u : 0u) << "family " << r2 << " index " << pls[k].index;
+      if (want) {
+        EXPECT_EQ(props[0], r2 == 1 ? "geodesic" : "planar");
+      }
+      EXPECT_FALSE(out.info[r2 - 1][k].plane.has_value());
+      EXPECT_FALSE(out.info[r2 - 1][k].circle.has_value());
+    }
+  }
+  // A curve beside the web: nothing to keep.
+  std::vector<Eigen::Vector3d> away;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 2.0 * M_PI * k / 60;
+    away.push_back(onPlane(100.0 + std::cos(t), 100.0 + std::sin(t)));
+  }
+  EXPECT_THROW(app::trimToCurve(job, web, reference::BoundaryCurve(away, true)), io::InputError);
+}
+
+namespace {
+
+// A small Fig. 7-like job: a wavy closed curve, a footprint lattice reaching past it, geodesic
+// on all three families, fairing II, the curve on the web.
+std::filesystem::path writeGeodesicJob(const io::testing::TempDir& dir, int levels) {
+  nlohmann::json curve;
+  curve["closed"] = true;
+  curve["points"] = nlohmann::json::array();
+  for (int k = 0; k < 240; ++k) {
+    const double t = 2.0 * M_PI * k / 240;
+    curve["points"].push_back(
+        {10.0 * std::cos(t), 7.0 * std::sin(t), 0.8 * std::cos(2.0 * t) + 0.3 * std::sin(t)});
+  }
+  dir.write("curve.json", curve.dump());
+  nlohmann::json job = {
+      {"format", "hexweb-job/1"},
+      {"name", "levels-" + std::to_string(levels)},
+      {"units", "m"},
+      {"reference", {{"boundary", "curve.json"}}},
+      {"lattice", {{"domain", "footprint"}, {"vertices", 1200}, {"margin", 2}}},
+      {"init", {{"method", "pca-plane"}}},
+      {"properties",
+       {{{"family", 1}, {"property", "geodesic"}, {"weight", 1e-3}},
+        {{"family", 2}, {"property", "geodesic"}, {"weight", 1e-3}},
+        {{"family", 3}, {"property", "geodesic"}, {"weight", 1e-3}}}},
+      {"fairing", {{{"family", {1, 2, 3}}, {"order", 2}, {"weight", 1}}}},
+      {"boundary", {{"mode", "on-web"}, {"weight", 1}, {"trim", true}}},
+      {"solver",
+       {{"levels", levels},
+        {"max_iterations", 40},
+        {"time_limit_s", 60},
+        {"targets", {{"max_kappa_g", 0.05}, {"fairness_ii", 0.001}, {"boundary", 0.001}}}}}};
+  return dir.write("job-" + std::to_string(levels) + ".json", job.dump(2));
+}
+
+}  // namespace
+
+TEST(RunJob, NestedIterationOnAGeodesicBoundaryJob) {
+  io::testing::TempDir dir;
+  for (int levels : {1, 3}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const app::LoadedJob lj = app::loadJob(writeGeodesicJob(dir, levels));
+    ASSERT_EQ(lj.job.solver.levels, levels);
+    const app::RunResult r = app::runJob(lj, {});
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_TRUE(r.summary.usable()) << r.summary.message;
+    EXPECT_GE(r.web.lattice.numVertices(), 1200);
+    EXPECT_EQ(r.web.lattice.numVertices(), r.initial.lattice.numVertices());
+    EXPECT_TRUE(r.web.V.allFinite());
+    const bool mentionsCoarse = r.summary.message.find("coarse levels") != std::string::npos;
+    EXPECT_EQ(mentionsCoarse, levels > 1) << "levels " << levels << ": " << r.summary.message;
+    if (levels == 3) {
+      // Both coarse levels, by their vertex counts (the chain of coarsen()).
+      const auto c1 = lattice::coarsen(r.initial.lattice);
+      ASSERT_TRUE(c1.has_value());
+      const auto c2 = lattice::coarsen(*c1);
+      ASSERT_TRUE(c2.has_value());
+      ASSERT_GE(c2->numVertices(), 64);
+      for (const auto& c : {*c1, *c2})
+        EXPECT_NE(r.summary.message.find(" on " + std::to_string(c.numVertices()) + " vertices"),
+                  std::string::npos)
+            << r.summary.message;
+    }
+    // boundary.trim: the web cut to the curve.
+    EXPECT_TRUE(r.trimmed);
+    EXPECT_GT(r.trimmedWeb.lattice.numVertices(), 0);
+    EXPECT_LT(r.trimmedWeb.lattice.numVertices(), r.web.lattice.numVertices());
+    ASSERT_TRUE(r.quality.kappaG.applies());
+    EXPECT_LE(*r.quality.kappaG.relative(), 0.05)
+        << "levels " << levels << ": " << r.summary.message;
+    ASSERT_TRUE(r.quality.boundary.applies());
+    EXPECT_LE(*r.quality.boundary.relative(), 0.001) << "levels " << levels;
+    std::printf("levels %d: %s, kappa_g %.4g, boundary %.3g, %.2f s\n", levels,
+                r.summary.message.c_str(), *r.quality.kappaG.relative(),
+                *r.quality.boundary.relative(), s);
+  }
+}
