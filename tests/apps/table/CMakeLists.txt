@@ -1,3 +1,7 @@
 # `hexweb table` end to end (label cli): the real binary on a two-row Fig. 11 manifest.
 hexweb_add_test(test_table SOURCES table_test.cpp LIBS nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(test_table hexweb)
+
+# The bundled Fig. 11 table (models/fig11.json): every row meets the paper (label fig11, ~10 s).
+hexweb_add_test(test_fig11 SOURCES fig11_test.cpp LIBS nlohmann_json::nlohmann_json LABELS fig11)
+add_dependencies(test_fig11 hexweb)
