@@ -46,10 +46,14 @@ RingAngles ringAngles(const double* x, const int* cols) {
     // each. For (near-)collinear edges the plane is undefined and any normal of p gives a
     // subgradient; keep it finite.
     Eigen::Vector3d nh;
-    if (s > 1e-12 * p.norm() * q.norm())
+    if (s > 1e-12 * p.norm() * q.norm() && s > 0.0)
       nh = n / s;
-    else
+    else if (p.squaredNorm() > 0.0)
       nh = p.unitOrthogonal();
+    else if (q.squaredNorm() > 0.0)
+      nh = q.unitOrthogonal();
+    else
+      nh = Eigen::Vector3d::UnitX();  // both edges collapsed: any direction, the gradient is 0
     const double pp = std::max(p.squaredNorm(), 1e-300), qq = std::max(q.squaredNorm(), 1e-300);
     a.ga[k] = -nh.cross(p) / pp;
     a.gb[k] = nh.cross(q) / qq;

@@ -176,6 +176,30 @@ TEST(GeodesicTerm, JacobianNearCollinearStaysFinite) {
   EXPECT_LT(test::maxJacobianError(t, toStd(x), 1e-8), 1e-4);
 }
 
+// A collapsed edge (a ring neighbour on top of the vertex, as a projection onto a surface's
+// border can make): residual and Jacobian stay finite, so the solver never sees NaN.
+TEST(GeodesicTerm, CollapsedEdgeStaysFinite) {
+  const auto L = lattice::Lattice::hexagon(2);
+  solve::Problem pb(randomPositions(L, 5, 0.0));
+  const int v = L.vertex(0, 0);
+  const auto ring = L.ring(v);
+  for (int collapsed : {1, 2}) {
+    Eigen::VectorXd x = pb.x();
+    for (int k = 0; k < collapsed; ++k) x.segment<3>(3 * ring[k]) = x.segment<3>(3 * v);
+    for (int family = 1; family <= 3; ++family) {
+      terms::GeodesicTerm t(L, family, all(L, family), 1.0);
+      std::vector<double> r(1), J(21);
+      t.evaluateBlock(0, x.data(), r.data(), J.data());
+      EXPECT_TRUE(std::isfinite(r[0]));
+      for (double j : J) EXPECT_TRUE(std::isfinite(j)) << collapsed << " collapsed, L" << family;
+    }
+    terms::GeodesicAllTerm all3(L, 1.0);
+    std::vector<double> r(3), J(63);
+    all3.evaluateBlock(0, x.data(), r.data(), J.data());
+    for (double j : J) EXPECT_TRUE(std::isfinite(j));
+  }
+}
+
 TEST(GeodesicTerm, SelectionAndErrors) {
   const auto L = lattice::Lattice::hexagon(6);
   const auto sel = every(L, 2, 3, 1);
