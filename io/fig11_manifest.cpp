@@ -70,9 +70,7 @@ Fig11Manifest parseFig11Manifest(const std::string& text, const fs::path& file) 
   const std::string name = file.string();
   const Json doc = parseJsonText(text, name);
   const JsonNode root(doc, name);
-  if (!doc.is_object())
-    root.failValue("a JSON object with \"format\": \"" + std::string(kFormat) + "\"");
-  root.get("format", "\"" + std::string(kFormat) + "\"").toChoice({kFormat});
+  root.requireFormat(kFormat);
   root.requireObject({"format", "description", "rows"});
   Fig11Manifest m;
   m.file = name;

@@ -399,10 +399,7 @@ JobSpec parseJob(const std::string& text, const fs::path& file) {
   const std::string name = file.string();
   const Json doc = parseJsonText(text, name);
   const JsonNode root(doc, name);
-  if (!doc.is_object())
-    root.failValue("a JSON object with \"format\": \"" + std::string(kFormat) + "\"");
-  // The format first: a web.json or sweep passed by mistake should say so, not list keys.
-  root.get("format", "\"" + std::string(kFormat) + "\"").toChoice({kFormat});
+  root.requireFormat(kFormat);
   root.requireObject({"format", "name", "description", "units", "reference", "lattice", "init",
                       "properties", "fairing", "proximity", "boundary", "solver", "export"});
 

@@ -181,6 +181,11 @@ void JsonNode::fail(const std::string& expected, const std::string& got) const {
                    ", got " + got);
 }
 
+void JsonNode::requireFormat(const std::string& format) const {
+  if (!json().is_object()) failValue("a JSON object with \"format\": \"" + format + "\"");
+  get("format", "\"" + format + "\"").toChoice({format});
+}
+
 void JsonNode::failValue(const std::string& expected) const {
   fail(expected, describeJson(*value_));
 }

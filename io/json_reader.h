@@ -54,6 +54,9 @@ class JsonNode {
   [[noreturn]] void failValue(const std::string& expected) const;
   // A required key is absent.
   [[noreturn]] void failMissing(const std::string& key, const std::string& expected) const;
+  // A document's root: an object whose "format" is `format`, checked before its other keys so
+  // that a file of another kind passed by mistake says so instead of listing unknown keys.
+  void requireFormat(const std::string& format) const;
 
   // Objects. `requireObject` also rejects keys outside `allowed` (with a "did you mean").
   void requireObject(std::initializer_list<const char*> allowed) const;

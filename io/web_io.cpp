@@ -227,9 +227,7 @@ lattice::Web webFromJson(const std::string& text, const fs::path& fileForMessage
   const std::string name = fileForMessages.string();
   const Json doc = parseJsonText(text, name);
   const JsonNode root(doc, name);
-  if (!doc.is_object())
-    root.failValue("a JSON object with \"format\": \"" + std::string(kFormat) + "\"");
-  root.get("format", "\"" + std::string(kFormat) + "\"").toChoice({kFormat});
+  root.requireFormat(kFormat);
   root.requireObject({"format", "units", "period", "vertices", "ij", "triangles", "polylines"});
 
   lattice::Web web;

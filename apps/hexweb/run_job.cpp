@@ -319,6 +319,15 @@ analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L) {
 
 namespace {
 
+// The same request without the reference and the boundary: no proximity and boundary figures,
+// which need closest points of many samples.
+analysis::QualityRequest withoutDistances(analysis::QualityRequest q) {
+  q.surface = nullptr;
+  q.boundary = nullptr;
+  q.boundaryCurves.clear();
+  return q;
+}
+
 size_t minVerticesFor(const std::string& property) {
   return property == "horizontal" ? 2 : property == "circular" || property == "planar" ? 4 : 3;
 }
@@ -353,7 +362,10 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   const io::JobSpec& job = lj.job;
   const lattice::Lattice& L = web.lattice;
   const analysis::QualityRequest qreq = qualityRequest(lj);
-  const analysis::QualityReport start = analysis::measureQuality(web, qreq);
+  const analysis::QualityRequest cheap = withoutDistances(qreq);
+  // Scales and the shape figures; the distance figures (closest points of many samples) only
+  // where a target check needs them.
+  const analysis::QualityReport start = analysis::measureQuality(web, cheap);
   // The quality targets hold on every level, scaled to what prolongation makes of a coarse
   // figure: κg doubles (same angles, half the edges), differences of consecutive vertices
   // halve (the inserted midpoints), distances stay.
@@ -367,7 +379,8 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   // fitted and stored with the result.
   const bool fits = std::any_of(job.properties.begin(), job.properties.end(),
                                 [](const io::PropertySpec& p) { return p.property != "geodesic"; });
-  if (final && !fits && !targets.empty() && meetsTargets(start, targets)) {
+  if (final && !fits && !targets.empty() && meetsTargets(start, targets) &&
+      meetsTargets(analysis::measureQuality(web, qreq), targets)) {
     solve::Summary summary;
     summary.termination = solve::Termination::Converged;
     summary.message = "quality targets reached";
@@ -436,9 +449,7 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   }
   std::vector<int> allVertices(L.numVertices());
   for (int v = 0; v < L.numVertices(); ++v) allVertices[v] = v;
-  Eigen::MatrixX3i F(L.triangles().size(), 3);
-  for (size_t f = 0; f < L.triangles().size(); ++f)
-    F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
+  const Eigen::MatrixX3i F = lattice::triangleMatrix(L);
   if (job.proximity.enabled) {
     std::unique_ptr<solve::Term> term;
     if (job.proximity.mode == "web-to-reference") {
@@ -451,13 +462,15 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
     problem.addTerm(std::move(term));
   }
   if (job.boundary.enabled) {
-    std::unique_ptr<solve::Term> term;
     if (job.boundary.mode == "on-web") {
       // The paper's f_bdry: ∫ dist(x, Ψ)² over the curve, by closest points on the web surface.
       const int n = job.boundary.samples > 0
                         ? job.boundary.samples
                         : std::max(64, static_cast<int>(4.0 * lj.boundary->length() / scale));
-      term = std::make_unique<terms::CurveOnWebTerm>(F, lj.boundary->sampleUniform(n), "boundary");
+      auto term =
+          std::make_unique<terms::CurveOnWebTerm>(F, lj.boundary->sampleUniform(n), "boundary");
+      term->setNormalizedWeight(job.boundary.weight);
+      problem.addTerm(std::move(term));
     } else {
       const auto& loops = L.boundaryLoops();
       if (loops.empty()) inputError(job, "boundary", "the lattice has no boundary loop");
@@ -485,18 +498,10 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
         parts.push_back(std::move(t));
       }
       // One weight w over all the curves' summands together.
-      for (size_t k = 0; k + 1 < parts.size(); ++k) {
-        parts[k]->setNormalizedWeight(job.boundary.weight * parts[k]->summands() / total);
-        problem.addTerm(std::move(parts[k]));
+      for (auto& t : parts) {
+        t->setNormalizedWeight(job.boundary.weight * t->summands() / total);
+        problem.addTerm(std::move(t));
       }
-      term = std::move(parts.back());
-      term->setNormalizedWeight(job.boundary.weight * term->summands() / total);
-      problem.addTerm(std::move(term));
-      term.reset();
-    }
-    if (term) {
-      term->setNormalizedWeight(job.boundary.weight);
-      problem.addTerm(std::move(term));
     }
   }
 
@@ -522,11 +527,7 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
     if (targets.empty() || !it.accepted) return true;
     for (int v = 0; v < probe.V.rows(); ++v)
       probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];
-    // The distance figures need closest points of many samples: only once the others hold.
-    analysis::QualityRequest cheap = qreq;
-    cheap.surface = nullptr;
-    cheap.boundary = nullptr;
-    cheap.boundaryCurves.clear();
+    // The distance figures only once the others hold.
     targetsReached = meetsTargets(analysis::measureQuality(probe, cheap), targets) &&
                      meetsTargets(analysis::measureQuality(probe, qreq), targets);
     return !targetsReached;
@@ -628,9 +629,8 @@ lattice::Web trimToCurve(const io::JobSpec& job, const lattice::Web& web,
   for (const auto& t : L.triangles())
     if (in[t[0]] && in[t[1]] && in[t[2]]) keep[t[0]] = keep[t[1]] = keep[t[2]] = 1;
   std::vector<lattice::IJ> pts;
-  std::vector<int> from;
   for (int v = 0; v < L.numVertices(); ++v)
-    if (keep[v]) pts.push_back(L.ij(v)), from.push_back(v);
+    if (keep[v]) pts.push_back(L.ij(v));
   if (pts.empty()) inputError(job, "boundary.trim", "no triangle of the web lies inside the curve");
   lattice::Web out;
   out.lattice = lattice::Lattice::fromPoints(pts);

@@ -14,6 +14,18 @@ namespace hexweb::analysis {
 
 namespace {
 
+// max over k < n of f(k) (>= 0), in parallel.
+template <class F>
+double maxOver(size_t n, const F& f) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, n, 128), 0.0,
+      [&](const tbb::blocked_range<size_t>& rg, double acc) {
+        for (size_t k = rg.begin(); k < rg.end(); ++k) acc = std::max(acc, f(k));
+        return acc;
+      },
+      [](double a, double b) { return std::max(a, b); });
+}
+
 double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
@@ -240,24 +252,14 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
   std::unique_ptr<reference::TriangleMeshIndex> webIndex;
   auto webSurface = [&]() -> const reference::TriangleMeshIndex& {
     if (!webIndex) {
-      Eigen::MatrixX3i F(L.triangles().size(), 3);
-      for (size_t f = 0; f < L.triangles().size(); ++f)
-        F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
       webIndex = std::make_unique<reference::TriangleMeshIndex>();
-      webIndex->build(V, F);
+      webIndex->build(V, lattice::triangleMatrix(L));
     }
     return *webIndex;
   };
   auto maxDistanceToWeb = [&](const std::vector<Eigen::Vector3d>& pts) {
     const auto& index = webSurface();
-    return tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, pts.size(), 256), 0.0,
-        [&](const tbb::blocked_range<size_t>& rg, double acc) {
-          for (size_t k = rg.begin(); k < rg.end(); ++k)
-            acc = std::max(acc, index.closest(pts[k]).distance);
-          return acc;
-        },
-        [](double a, double b) { return std::max(a, b); });
+    return maxOver(pts.size(), [&](size_t k) { return index.closest(pts[k]).distance; });
   };
   const bool haveTriangles = !L.triangles().empty();
 
@@ -269,15 +271,9 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
     for (Eigen::Index v = 0; v < SV.rows(); ++v) pts.push_back(SV.row(v).transpose());
     q.proximity.overall = maxDistanceToWeb(pts);
   } else if (request.surface) {
-    const double m = tbb::parallel_reduce(
-        tbb::blocked_range<int>(0, q.numVertices, 128), 0.0,
-        [&](const tbb::blocked_range<int>& rg, double acc) {
-          for (int v = rg.begin(); v < rg.end(); ++v)
-            acc = std::max(acc, request.surface->closest(V.row(v).transpose()).distance);
-          return acc;
-        },
-        [](double a, double b) { return std::max(a, b); });
-    q.proximity.overall = m;
+    q.proximity.overall = maxOver(static_cast<size_t>(q.numVertices), [&](size_t v) {
+      return request.surface->closest(V.row(static_cast<Eigen::Index>(v)).transpose()).distance;
+    });
   }
 
   std::vector<const reference::BoundaryCurve*> curves = request.boundaryCurves;

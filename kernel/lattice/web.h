@@ -42,4 +42,7 @@ struct Web {
   void resetInfo();
 };
 
+// The lattice's triangles as a #F by 3 matrix of vertex ids (for triangle-mesh queries).
+Eigen::MatrixX3i triangleMatrix(const Lattice& L);
+
 }  // namespace hexweb::lattice

@@ -9,24 +9,6 @@
 
 namespace hexweb::terms {
 
-namespace {
-
-// The web's triangles at x in the tree: built once, then refitted (same triangles every
-// iteration: only the boxes move).
-void indexWeb(reference::TriangleMeshIndex& index, bool& built, const Eigen::MatrixX3i& F,
-              const double* x) {
-  Eigen::MatrixX3d V(F.maxCoeff() + 1, 3);
-  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) << x[3 * v], x[3 * v + 1], x[3 * v + 2];
-  if (built) {
-    index.refit(V);
-  } else {
-    index.build(V, F);
-    built = true;
-  }
-}
-
-}  // namespace
-
 ProximityWebToReferenceTerm::ProximityWebToReferenceTerm(const reference::Surface& surface,
                                                          const std::vector<int>& vertices)
     : surface_(surface) {
@@ -63,50 +45,6 @@ void ProximityWebToReferenceTerm::evaluateBlock(int b, const double* x, double* 
   r[0] = normal_[b].dot(p - foot_[b]);
   if (J)
     for (int k = 0; k < 3; ++k) J[k] = normal_[b][k];
-}
-
-ProximityReferenceToWebTerm::ProximityReferenceToWebTerm(const Eigen::MatrixX3i& F,
-                                                         std::vector<Eigen::Vector3d> samples,
-                                                         std::string label)
-    : F_(F), samples_(std::move(samples)), name_(std::move(label)) {
-  bary_.assign(samples_.size(), Eigen::Vector3d(1.0, 0.0, 0.0));
-  for (size_t s = 0; s < samples_.size(); ++s)
-    for (int c = 0; c < 3; ++c) {
-      const int v = F_(0, 0);
-      addBlock(1, {3 * v + c, 3 * F_(0, 1) + c, 3 * F_(0, 2) + c});
-    }
-}
-
-void ProximityReferenceToWebTerm::potentialPairs(std::vector<std::pair<int, int>>& pairs) const {
-  for (Eigen::Index f = 0; f < F_.rows(); ++f)
-    for (int a = 0; a < 3; ++a)
-      for (int b = a + 1; b < 3; ++b)
-        for (int c = 0; c < 3; ++c) pairs.emplace_back(3 * F_(f, a) + c, 3 * F_(f, b) + c);
-}
-
-void ProximityReferenceToWebTerm::update(const double* x) {
-  indexWeb(index_, built_, F_, x);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, samples_.size(), 64), [&](const auto& rg) {
-    for (size_t s = rg.begin(); s < rg.end(); ++s) {
-      const reference::ClosestPoint cp = index_.closest(samples_[s]);
-      bary_[s] = cp.bary;
-      for (int c = 0; c < 3; ++c) {
-        const int cols3[3] = {3 * F_(cp.triangle, 0) + c, 3 * F_(cp.triangle, 1) + c,
-                              3 * F_(cp.triangle, 2) + c};
-        setCols(static_cast<int>(3 * s + c), cols3);
-      }
-    }
-  });
-}
-
-void ProximityReferenceToWebTerm::evaluateBlock(int b, const double* x, double* r,
-                                                double* J) const {
-  const int s = b / 3, coord = b % 3;
-  const int* c = cols(b);
-  const Eigen::Vector3d& w = bary_[s];
-  r[0] = samples_[s][coord] - (w[0] * x[c[0]] + w[1] * x[c[1]] + w[2] * x[c[2]]);
-  if (J)
-    for (int k = 0; k < 3; ++k) J[k] = -w[k];
 }
 
 CurveOnWebTerm::CurveOnWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples,
@@ -147,7 +85,15 @@ void CurveOnWebTerm::potentialPairs(std::vector<std::pair<int, int>>& pairs) con
 }
 
 void CurveOnWebTerm::update(const double* x) {
-  indexWeb(index_, built_, F_, x);
+  Eigen::MatrixX3d V(F_.maxCoeff() + 1, 3);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) V.row(v) << x[3 * v], x[3 * v + 1], x[3 * v + 2];
+  // Same triangles every iteration: refit the tree's boxes instead of rebuilding it.
+  if (built_) {
+    index_.refit(V);
+  } else {
+    index_.build(V, F_);
+    built_ = true;
+  }
   tbb::parallel_for(tbb::blocked_range<size_t>(0, samples_.size(), 64), [&](const auto& rg) {
     for (size_t s = rg.begin(); s < rg.end(); ++s) {
       const reference::ClosestPoint cp = index_.closest(samples_[s]);

@@ -2,9 +2,8 @@
 //  - WebToReference: Σ_v dist(v, Φ)², linearized at the orthogonal projection v' of v onto Φ
 //    as the signed distance along the unit direction n' from v' to v (the surface normal
 //    where v' is inside a face): r = n'ᵀ(v - v'), equal to dist at v; 1 residual, 3 columns.
-//  - ReferenceToWeb: ICP-style Σ_x ‖x - x'‖² over a dense sample x of Φ, x' the closest point
-//    of the web's triangles written barycentrically in the triangle's vertices; per sample and
-//    coordinate 1 residual, 3 columns. Closest points are recomputed in update().
+//  - ReferenceToWeb: Σ_x dist(x, Ψ)² over a dense sample x of Φ, by CurveOnWebTerm below (the
+//    same expression as the paper's f_bdry with the boundary curve's samples).
 #pragma once
 
 #include <array>
@@ -28,35 +27,14 @@ class ProximityWebToReferenceTerm : public solve::Term {
   std::vector<Eigen::Vector3d> foot_, normal_;  // per block
 };
 
-class ProximityReferenceToWebTerm : public solve::Term {
- public:
-  // F: #F by 3 triangles of the web; samples on the reference surface (or, as the paper's
-  // f_bdry, on the boundary curve: label "boundary").
-  ProximityReferenceToWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples,
-                              std::string label = "proximity");
-  std::string name() const override { return name_; }
-  void evaluateBlock(int b, const double* x, double* r, double* J) const override;
-  void update(const double* x) override;
-  bool dynamic() const override { return true; }
-  void potentialPairs(std::vector<std::pair<int, int>>& pairs) const override;
-  int summands() const override { return numBlocks() / 3; }
-
- private:
-  Eigen::MatrixX3i F_;
-  std::vector<Eigen::Vector3d> samples_;
-  std::vector<Eigen::Vector3d> bary_;  // per sample
-  reference::TriangleMeshIndex index_;
-  bool built_ = false;
-  std::string name_;
-};
-
-// The paper's f_bdry, ∫ dist(x, Ψ)² over the boundary curve, for a web reaching past the curve:
-// each curve sample x against its closest point p on the web, by the distance to the tangent
-// plane there, n·(p − x) (n: the triangle's normal, held with the closest point until the next
-// update). Unlike the point-to-point form the web may slide along the curve freely, which a
-// geodesic web needs; and as the curve lies inside the web there is no shrinking to fear.
-// Where the closest point is on the web's border (the curve ran off the web) the in-plane
-// components count too, so the web is pulled back under the curve. Three rows per sample.
+// The paper's f_bdry, ∫ dist(x, Ψ)² over the boundary curve, for a web reaching past the curve,
+// and likewise f_prox over samples of the reference surface ("reference-to-web"): each sample x
+// against its closest point p on the web, by the distance to the tangent plane there, n·(p − x) (n:
+// the triangle's normal, held with the closest point until the next update). Unlike the
+// point-to-point form ‖x − p‖ the web may slide along the curve freely, which a geodesic web needs
+// (point to point converges at about 1% per iteration). Where the closest point is on the web's
+// border (the curve ran off the web) the in-plane components count too, so the web is pulled back
+// under the curve. Three rows per sample.
 class CurveOnWebTerm : public solve::Term {
  public:
   CurveOnWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples,

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "kernel/lattice/lattice.h"
+#include "kernel/lattice/web.h"
 #include "kernel/reference/surface.h"
 #include "kernel/terms/proximity.h"
 #include "tests/kernel/jacobian_check.h"
@@ -13,13 +14,6 @@
 using namespace hexweb;
 
 namespace {
-
-Eigen::MatrixX3i facesOf(const lattice::Lattice& L) {
-  Eigen::MatrixX3i F(L.triangles().size(), 3);
-  for (size_t f = 0; f < L.triangles().size(); ++f)
-    F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
-  return F;
-}
 
 // Regular lattice positions (edge 1) in the plane z = 0, optionally bent and perturbed.
 Eigen::MatrixX3d webPositions(const lattice::Lattice& L, double bend, double noise, unsigned seed) {
@@ -72,7 +66,7 @@ void expectPairsCover(const solve::Term& t) {
 
 TEST(CurveOnWeb, BlocksAndName) {
   const auto L = lattice::Lattice::parallelogram(7, 7);
-  terms::CurveOnWebTerm t(facesOf(L), testSamples());
+  terms::CurveOnWebTerm t(lattice::triangleMatrix(L), testSamples());
   EXPECT_EQ(t.name(), "boundary");
   EXPECT_TRUE(t.dynamic());
   ASSERT_EQ(t.numBlocks(), 6);
@@ -81,7 +75,7 @@ TEST(CurveOnWeb, BlocksAndName) {
     EXPECT_EQ(t.numCols(b), 9);
   }
   EXPECT_EQ(t.numResiduals(), 18);
-  terms::CurveOnWebTerm named(facesOf(L), testSamples(), "proximity");
+  terms::CurveOnWebTerm named(lattice::triangleMatrix(L), testSamples(), "proximity");
   EXPECT_EQ(named.name(), "proximity");
   EXPECT_THROW(terms::CurveOnWebTerm(Eigen::MatrixX3i(0, 3), testSamples()), std::invalid_argument);
 }
@@ -91,10 +85,10 @@ TEST(CurveOnWeb, FlatWebResidualsAreSignedDistances) {
   const Eigen::MatrixX3d V = webPositions(L, 0.0, 0.0, 1);
   const std::vector<double> x = flat(V);
   const auto samples = testSamples();
-  terms::CurveOnWebTerm t(facesOf(L), samples);
+  terms::CurveOnWebTerm t(lattice::triangleMatrix(L), samples);
   t.update(x.data());
   reference::TriangleMeshIndex index;
-  index.build(V, facesOf(L));
+  index.build(V, lattice::triangleMatrix(L));
   std::vector<double> r(3);
   for (int b = 0; b < t.numBlocks(); ++b) {
     t.evaluateBlock(b, x.data(), r.data(), nullptr);
@@ -123,10 +117,10 @@ TEST(CurveOnWeb, ResidualIsTangentPlaneDistanceOnCurvedWeb) {
   const Eigen::MatrixX3d V = webPositions(L, 0.04, 0.1, 3);
   const std::vector<double> x = flat(V);
   const auto samples = testSamples();
-  terms::CurveOnWebTerm t(facesOf(L), samples);
+  terms::CurveOnWebTerm t(lattice::triangleMatrix(L), samples);
   t.update(x.data());
   reference::TriangleMeshIndex index;
-  index.build(V, facesOf(L));
+  index.build(V, lattice::triangleMatrix(L));
   std::vector<double> r(3);
   for (int b : {0, 5}) {
     const auto cp = index.closest(samples[b]);
@@ -152,7 +146,7 @@ TEST(CurveOnWeb, JacobianMatchesFiniteDifferences) {
   for (unsigned seed : {1u, 2u, 3u, 4u}) {
     const Eigen::MatrixX3d V = webPositions(L, 0.03 * seed, 0.15, seed);
     const std::vector<double> x = flat(V);
-    terms::CurveOnWebTerm t(facesOf(L), testSamples());
+    terms::CurveOnWebTerm t(lattice::triangleMatrix(L), testSamples());
     // Closest points and their directions fixed at the configuration, as the solver does.
     t.update(x.data());
     EXPECT_LT(test::maxJacobianError(t, x), 1e-7) << "seed " << seed;
@@ -185,7 +179,7 @@ TEST(CurveOnWeb, PotentialPairsCoverEveryBlock) {
   std::uniform_real_distribution<double> u(-6.0, 6.0);
   std::vector<Eigen::Vector3d> samples;
   for (int k = 0; k < 200; ++k) samples.emplace_back(u(rng), u(rng), 0.2 * u(rng));
-  terms::CurveOnWebTerm t(facesOf(L), samples);
+  terms::CurveOnWebTerm t(lattice::triangleMatrix(L), samples);
   expectPairsCover(t);  // before the first update (blocks on triangle 0)
   const std::vector<double> x = flat(V);
   t.update(x.data());
@@ -194,11 +188,4 @@ TEST(CurveOnWeb, PotentialPairsCoverEveryBlock) {
     for (int k = 0; k < 9; ++k) columns.insert(t.cols(b)[k]);
   EXPECT_GT(columns.size(), 30u);  // the samples went to many triangles
   expectPairsCover(t);
-  // The point-to-point variant and its label.
-  terms::ProximityReferenceToWebTerm r2w(facesOf(L), samples, "boundary");
-  EXPECT_EQ(r2w.name(), "boundary");
-  EXPECT_EQ(terms::ProximityReferenceToWebTerm(facesOf(L), samples).name(), "proximity");
-  r2w.update(x.data());
-  expectPairsCover(r2w);
-  EXPECT_LT(test::maxJacobianError(r2w, x), 1e-7);
 }

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "kernel/lattice/lattice.h"
+#include "kernel/lattice/web.h"
 #include "kernel/terms/boundary.h"
 #include "kernel/terms/fairing.h"
 #include "kernel/terms/planar.h"
@@ -125,10 +126,8 @@ TEST(Terms, ProximityBothVariants) {
     EXPECT_NEAR(std::abs(r[0]), S.closest(p).distance, 1e-9);
   }
 
-  Eigen::MatrixX3i F(L.triangles().size(), 3);
-  for (size_t f = 0; f < L.triangles().size(); ++f)
-    F.row(f) << L.triangles()[f][0], L.triangles()[f][1], L.triangles()[f][2];
-  terms::ProximityReferenceToWebTerm r2w(F, S.sampleUniform(200));
+  // Reference to web: the reference's samples held to their closest web points.
+  terms::CurveOnWebTerm r2w(lattice::triangleMatrix(L), S.sampleUniform(200), "proximity");
   r2w.update(pb.x().data());
   EXPECT_TRUE(r2w.dynamic());
   EXPECT_LT(test::maxJacobianError(r2w, randomized(pb.x(), 2, 0.05)), 1e-7);
