@@ -19,6 +19,7 @@ namespace {
 
 constexpr const char* kFormat = "hexweb-job/1";
 constexpr long long kMaxVertices = 10'000'000;  // beyond this a job is a typo, not a design
+constexpr double kDefaultMargin = 3.0;  // lattice.margin with an on-web boundary, edge lengths
 
 const std::vector<std::string> kDomains = {"footprint", "parallelogram", "hexagon", "triangle",
                                            "cylinder"};
@@ -119,6 +120,7 @@ void readLattice(const JsonNode& root, JobSpec& job) {
       if (!m->json().is_number()) m->failValue(expected);
       l.margin = m->toFinite();
       if (l.margin < 0.0 || l.margin > 1000.0) m->failValue(expected);
+      l.marginGiven = true;
     }
     return;
   }
@@ -170,7 +172,10 @@ void readInit(const JsonNode& root, const fs::path& baseDir, JobSpec& job) {
   const auto in = root.find("init");
   if (in) {
     in->requireObject({"method", "file"});
-    if (const auto m = in->find("method")) init.method = m->toChoice(kInitMethods);
+    if (const auto m = in->find("method")) {
+      init.method = m->toChoice(kInitMethods);
+      init.methodGiven = true;
+    }
   }
   const bool needsFile = init.method == "planar-web" || init.method == "file";
   const auto file = in ? in->find("file") : std::nullopt;
@@ -316,11 +321,13 @@ void readProximity(const JsonNode& root, JobSpec& job) {
   prox->requireObject({"mode", "weight", "samples"});
   ProximitySpec& p = job.proximity;
   p.enabled = true;
-  if (const auto m = prox->find("mode"))
+  if (const auto m = prox->find("mode")) {
     p.mode = m->toChoice({"web-to-reference", "reference-to-web"});
+    p.modeGiven = true;
+  }
   if (const auto w = prox->find("weight")) p.weight = w->toPositive();
   if (const auto s = prox->find("samples")) {
-    if (p.mode != "reference-to-web")
+    if (p.modeGiven && p.mode != "reference-to-web")
       s->fail("no samples for mode \"" + p.mode + "\" (they are for \"reference-to-web\")",
               describeJson(s->json()));
     p.samples = s->toInt(1, kMaxVertices);
@@ -335,15 +342,21 @@ void readBoundary(const JsonNode& root, JobSpec& job) {
   bnd->requireObject({"mode", "weight", "samples", "trim"});
   BoundarySpec& b = job.boundary;
   b.enabled = true;
-  if (const auto m = bnd->find("mode")) b.mode = m->toChoice({"closest", "tangent", "on-web"});
+  if (const auto m = bnd->find("mode")) {
+    b.mode = m->toChoice({"closest", "tangent", "on-web"});
+    b.modeGiven = true;
+  }
   if (const auto w = bnd->find("weight")) b.weight = w->toPositive();
   if (const auto s = bnd->find("samples")) {
-    if (b.mode == "tangent")
+    if (b.modeGiven && b.mode == "tangent")
       s->fail("no samples for mode \"tangent\" (they are for \"closest\" and \"on-web\")",
               describeJson(s->json()));
     b.samples = s->toInt(1, kMaxVertices);
   }
-  if (const auto t = bnd->find("trim")) b.trim = t->toBool();
+  if (const auto t = bnd->find("trim")) {
+    b.trim = t->toBool();
+    b.trimGiven = true;
+  }
   if (!hasBoundaryCurve(job))
     bnd->fail("no boundary term without reference.boundary", "a boundary block");
 }
@@ -353,7 +366,7 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (!sol) return;
   sol->requireObject({"max_iterations", "time_limit_s", "function_tolerance", "gradient_tolerance",
                       "step_tolerance", "initial_lambda", "targets", "linear_solver",
-                      "pcg_tolerance", "levels", "coarse_iterations"});
+                      "pcg_tolerance", "levels", "coarse_iterations", "stop"});
   SolverSpec& s = job.solver;
   if (const auto v = sol->find("max_iterations")) s.maxIterations = v->toInt(1, 100'000'000);
   if (const auto v = sol->find("time_limit_s")) s.timeLimitS = v->toPositive();
@@ -363,6 +376,8 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (const auto v = sol->find("initial_lambda")) s.initialLambda = v->toPositive();
   if (const auto v = sol->find("levels")) s.levels = v->toInt(1, 8);
   if (const auto v = sol->find("coarse_iterations")) s.coarseIterations = v->toInt(1, 100'000'000);
+  if (const auto v = sol->find("stop"))
+    s.stopWhenFiguresStall = v->toChoice({"figures", "energy"}) == "figures";
   if (const auto v = sol->find("linear_solver"))
     s.linearSolver = v->toChoice({"auto", "direct", "pcg"});
   if (const auto v = sol->find("pcg_tolerance")) {
@@ -393,7 +408,85 @@ void readExport(const JsonNode& root, const std::string& name, JobSpec& job) {
   }
 }
 
+// The keys a job leaves out get the value that works best for what it references (io/README.md,
+// "Defaults"): what a tuned job would set, so that a job naming only properties, weights and
+// references gets the tuned result. Each choice is recorded in job.chosenDefaults.
+void chooseDefaults(const JsonNode& root, JobSpec& job) {
+  auto chose = [&](const std::string& key, const std::string& value, const std::string& why) {
+    job.chosenDefaults.push_back(key + ": " + value + " (" + why + ")");
+  };
+  const bool footprint = job.lattice.domain == "footprint";
+  const bool cylinder = job.lattice.domain == "cylinder";
+  const bool fromFile = job.init.method == "file" || job.init.method == "planar-web";
+  BoundarySpec& b = job.boundary;
+  if (b.enabled && !b.modeGiven) {
+    // A footprint lattice can reach past the curve: the paper's f_bdry (the curve on the web,
+    // Sec. 3), which lets the web slide along it; a cylinder's rims are its boundary polylines
+    // (Fig. 9, Example 6), held by tangent lines; a fixed domain ends where it ends.
+    b.mode = footprint && !fromFile ? "on-web" : cylinder ? "tangent" : "closest";
+    chose("boundary.mode", b.mode,
+          footprint && !fromFile ? "a footprint lattice reaches past the curve, which is to lie on "
+                                   "the web (paper Sec. 3, f_bdry)"
+          : cylinder             ? "a cylinder's rims are its boundary polylines (paper Fig. 9)"
+                                 : "the lattice's boundary polyline follows the curve");
+    if (b.mode == "tangent" && b.samples > 0)
+      JsonNode(root.json(), root.file(), "boundary.samples")
+          .fail(
+              "no samples for mode \"tangent\" (chosen for a cylinder; they are for "
+              "\"closest\" and \"on-web\")",
+              std::to_string(b.samples));
+  }
+  const bool onWeb = b.enabled && b.mode == "on-web";
+  if (footprint && !fromFile && !job.lattice.marginGiven && onWeb) {
+    job.lattice.margin = kDefaultMargin;
+    chose("lattice.margin", "3",
+          "the web reaches 3 edge lengths past the boundary curve, so the curve lies inside it");
+  }
+  if (onWeb && !b.trimGiven && job.lattice.margin > 0.0) {
+    b.trim = true;
+    chose("boundary.trim", "true",
+          "the part past the curve (the margin) is not part of the design");
+  }
+  ProximitySpec& p = job.proximity;
+  if (p.enabled && !p.modeGiven) {
+    // A web reaching past the reference's own border cannot have its vertices on the reference:
+    // the reference is to lie on the web instead (the other form of f_prox, Fig. 11 caption).
+    const bool pastBorder = onWeb && job.reference.boundaryIsSurfaceBoundary;
+    p.mode = pastBorder ? "reference-to-web" : "web-to-reference";
+    chose("proximity.mode", p.mode,
+          pastBorder ? "the web reaches past the reference's border, so the reference is to lie "
+                       "on the web"
+                     : "the web's vertices are to lie on the reference");
+    if (p.mode != "reference-to-web" && p.samples > 0)
+      JsonNode(root.json(), root.file(), "proximity.samples")
+          .fail(
+              "no samples for mode \"web-to-reference\" (chosen; they are for "
+              "\"reference-to-web\")",
+              std::to_string(p.samples));
+  }
+  if (!job.init.methodGiven && !fromFile && !job.reference.surface.empty() && !cylinder) {
+    // The flat lattice moved along one direction onto the surface is a trivial planar web
+    // (a parallel projection of a line web, paper Sec. 2), and the optimizer stays at it: a job
+    // that asks for planar polylines starts from closest points instead, which are not.
+    const bool planar = std::any_of(job.properties.begin(), job.properties.end(),
+                                    [](const PropertySpec& s) { return s.property == "planar"; });
+    if (planar) {
+      job.init.method = "closest";
+      chose("init.method", "closest",
+            "planar polylines: a start that is not a trivial planar web (paper Sec. 2, Fig. 4)");
+    }
+  }
+}
+
 }  // namespace
+
+int levelsFor(int vertices) {
+  // Each coarser lattice has about a quarter of the vertices; below ~400 a level no longer
+  // shapes the web, and the coarsest solve should be cheap. Measured (io/README.md, Defaults).
+  int levels = 1;
+  for (long long n = vertices / 4; n >= kMinCoarseVertices && levels < 8; n /= 4) ++levels;
+  return levels;
+}
 
 JobSpec parseJob(const std::string& text, const fs::path& file) {
   const std::string name = file.string();
@@ -424,6 +517,7 @@ JobSpec parseJob(const std::string& text, const fs::path& file) {
   readBoundary(root, job);
   readSolver(root, job);
   readExport(root, name, job);
+  chooseDefaults(root, job);
   return job;
 }
 

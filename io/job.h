@@ -36,11 +36,13 @@ struct LatticeSpec {
   std::vector<int> size;  // parallelogram [n1,n2]; hexagon/triangle [side]; cylinder [around, rows]
   double spacing = 0.0;   // parallelogram/hexagon/triangle: edge length of the flat start (0 = fit)
   double margin = 0.0;    // footprint: keep points this many edge lengths outside the outline too
+  bool marginGiven = false;  // the job set margin (else it is chosen, see chooseDefaults)
 };
 
 struct InitSpec {
-  std::string method = "project";  // "project", "pca-plane", "planar-web", "file"
+  std::string method = "project";  // "project", "closest", "pca-plane", "planar-web", "file"
   std::filesystem::path file;      // for "planar-web" and "file"
+  bool methodGiven = false;        // the job set method (else it is chosen, see chooseDefaults)
 };
 
 struct PropertySpec {
@@ -60,6 +62,7 @@ struct FairingSpec {
 struct ProximitySpec {
   bool enabled = false;
   std::string mode = "web-to-reference";  // or "reference-to-web"
+  bool modeGiven = false;
   double weight = 1.0;
   int samples = 0;  // reference-to-web: sample count (0 = 2 x #V)
 };
@@ -70,9 +73,11 @@ struct BoundarySpec {
   // distance (paper Fig. 9); "on-web": the curve lies on the web surface (paper's primary f_bdry,
   // the web reaching past the curve: lattice.margin, then trim, Fig. 7).
   std::string mode = "closest";
+  bool modeGiven = false;
   double weight = 1.0;
   int samples = 0;    // closest, on-web: samples of the curve (0 = 4 x boundary vertices)
   bool trim = false;  // also write the web trimmed to the curve (web-trimmed.json/.obj)
+  bool trimGiven = false;
 };
 
 struct SolverSpec {
@@ -85,9 +90,13 @@ struct SolverSpec {
   std::string linearSolver = "auto";  // "auto", "direct" (CHOLMOD) or "pcg" (see solve::Options)
   double pcgTolerance = 1e-3;         // relative residual of the inexact PCG step
   // Nested iteration: solve first on levels-1 coarser lattices (every other lattice line, edge
-  // doubled each time), carrying each result to the next finer lattice. 1: the job's lattice only.
-  int levels = 1;
+  // doubled each time), carrying each result to the next finer lattice. 1: the job's lattice only;
+  // 0: chosen from the lattice's vertex count (levelsFor).
+  int levels = 0;
   int coarseIterations = 0;  // iteration limit on each coarse level (0: max_iterations)
+  // "figures" (default): also stop once the shape figures and the energy stop improving (see
+  // run_job.cpp FigureStall); "energy": only the tolerances and limits stop the solve.
+  bool stopWhenFiguresStall = true;
   // Stop as soon as every listed relative quality figure (quality.json names) is at or below
   // its value, e.g. {"planarity": 0.009}. Empty: run to convergence.
   std::vector<std::pair<std::string, double>> targets;
@@ -120,7 +129,15 @@ struct JobSpec {
   BoundarySpec boundary;
   SolverSpec solver;
   ExportSpec exportSpec;
+  // The defaults chosen for keys the job left out, each "key: value (why)", in the order chosen
+  // (reports and progress print them, so a user sees what the program decided).
+  std::vector<std::string> chosenDefaults;
 };
+
+// Nested iteration levels for a lattice of `vertices` vertices when the job does not set
+// solver.levels: coarsen while the coarser lattice keeps at least kMinCoarseVertices.
+constexpr int kMinCoarseVertices = 400;
+int levelsFor(int vertices);
 
 // Reads and validates a job file; relative paths are resolved against its folder and must exist.
 JobSpec readJob(const std::filesystem::path& file);

@@ -39,6 +39,34 @@ std::string cell(const analysis::Figure& f, bool relative) {
   return num(relative ? *f.relative() : *f.overall);
 }
 
+std::string vec3(const Eigen::Vector3d& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.4g, %.4g, %.4g)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+json jsonVec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// "Fig. 4 triviality test" of report.md: the line, the warning, the start's verdict.
+std::string trivialityMarkdown(const std::optional<planar::TrivialityReport>& t,
+                               const std::optional<planar::TrivialityReport>* initial) {
+  std::ostringstream o;
+  o << "\n## Fig. 4 triviality test\n\n" << trivialityLine(t) << ".\n";
+  if (t) {
+    o << "\nSpread: e_P = n·z − d·w of the unit homogeneous Z = (z, w) fitted to the planes, "
+         "in coordinates centred on the bounding box and scaled to diagonal 1 (for a finite Z "
+         "near the web about its distance to plane P relative to the diagonal, for an ideal Z "
+         "the sine of the angle between P and the direction). The verdict looks at the "
+      << num(100.0 * t->quantile) << "% of the planes nearest Z.\n";
+    if (t->trivial) o << "\n> **" << trivialityWarning(*t) << "**\n";
+  }
+  if (initial && *initial)
+    o << "\nStart web: " << ((*initial)->trivial ? "TRIVIAL" : "not trivial") << " (spread of "
+      << num(100.0 * (*initial)->quantile) << "% of the planes " << num((*initial)->quantileSpread)
+      << ").\n";
+  return o.str();
+}
+
 }  // namespace
 
 const char* figureLabel(const std::string& name) {
@@ -65,7 +93,11 @@ std::string qualityToJson(const analysis::QualityReport& q, const analysis::Qual
   j["relative_means"] =
       "lengths divided by bbox_diagonal, curvatures multiplied by it (web scaled to diagonal 1)";
   j["figures"] = figuresJson(q);
-  if (initial) j["initial_figures"] = figuresJson(*initial);
+  j["triviality"] = trivialityJson(q.triviality);
+  if (initial) {
+    j["initial_figures"] = figuresJson(*initial);
+    j["initial_triviality"] = trivialityJson(initial->triviality);
+  }
   if (summary) {
     json s;
     s["termination"] = solve::toString(summary->termination);
@@ -108,6 +140,69 @@ std::string qualityToJson(const analysis::QualityReport& q, const analysis::Qual
   return j.dump(2) + "\n";
 }
 
+json trivialityJson(const std::optional<planar::TrivialityReport>& t) {
+  if (!t) return nullptr;
+  json j;
+  j["planes"] = t->planes;
+  j["family_planes"] = t->familyPlanes;
+  j["finite"] = t->finite;
+  j["Z"] = t->finite ? jsonVec(t->Z) : json(nullptr);
+  j["direction"] = t->finite ? json(nullptr) : jsonVec(t->direction);
+  j["distance_diagonals"] = t->finite ? json(t->distanceInDiagonals) : json(nullptr);
+  j["rms_spread"] = t->rmsSpread;
+  j["max_spread"] = t->maxSpread;
+  j["quantile"] = t->quantile;
+  j["quantile_spread"] = t->quantileSpread;
+  j["distance_to_planes"] =
+      t->finite ? json{{"rms", *t->rmsDistance}, {"max", *t->maxDistance}} : json(nullptr);
+  j["tolerance"] = t->tolerance;
+  j["trivial"] = t->trivial;
+  j["verdict"] = t->trivial ? "trivial" : "not trivial";
+  return j;
+}
+
+std::string trivialityLine(const std::optional<planar::TrivialityReport>& t) {
+  std::ostringstream o;
+  o << "Fig. 4 triviality test: ";
+  if (!t) {
+    o << "does not apply (it needs the planes of polylines asked to be planar, horizontal or "
+         "vertical in at least two families)";
+    return o.str();
+  }
+  o << (t->trivial ? "TRIVIAL" : "not trivial") << ", " << t->planes << " planes (L1 "
+    << t->familyPlanes[0] << ", L2 " << t->familyPlanes[1] << ", L3 " << t->familyPlanes[2]
+    << "), ";
+  if (t->finite)
+    o << "best-fit Z " << vec3(t->Z) << " (" << num(t->distanceInDiagonals)
+      << " diagonals from the web's centre)";
+  else
+    o << "best-fit Z at infinity, direction " << vec3(t->direction);
+  o << "; homogeneous spread of " << num(100.0 * t->quantile) << "% of the planes "
+    << num(t->quantileSpread) << (t->trivial ? " <= " : " > ") << "tolerance " << num(t->tolerance)
+    << " (max " << num(t->maxSpread) << ", rms " << num(t->rmsSpread) << ")";
+  if (t->finite)
+    o << "; distance of Z to the planes max " << num(*t->maxDistance) << ", rms "
+      << num(*t->rmsDistance);
+  return o.str();
+}
+
+std::string trivialityWarning(const planar::TrivialityReport& t) {
+  std::ostringstream o;
+  o << "Warning: this is a trivial planar web (paper Sec. 2, Fig. 4): its planes ";
+  if (t.finite) {
+    o << "pass through one point Z " << vec3(t.Z)
+      << ", so it is a web of lines projected from Z onto the surface";
+    if (t.distanceInDiagonals > 10.0)
+      o << " (Z is " << num(t.distanceInDiagonals)
+        << " diagonals away: nearly a projection along one direction)";
+  } else {
+    o << "contain one direction " << vec3(t.direction)
+      << ", so it is a web of lines projected along that direction onto the surface";
+  }
+  o << " - such a web exists on every surface.";
+  return o.str();
+}
+
 std::string dofText(const analysis::DofCount& dof) {
   std::ostringstream o;
   o << "variables (3 #V): " << dof.variables << "\n";
@@ -142,6 +237,7 @@ std::string reportMarkdown(const analysis::QualityReport& q, const analysis::Qua
     }
     o << " |\n";
   }
+  o << trivialityMarkdown(q.triviality, initial ? &initial->triviality : nullptr);
   if (summary) {
     o << "\n## Solver\n\n";
     o << "Levenberg-Marquardt: " << solve::toString(summary->termination) << " ("

@@ -1,7 +1,9 @@
 // quality.json ("hexweb-quality/1") and report.md of a run: the Fig. 11 columns (absolute and
-// relative, per family), the solver summary and the d.o.f. count.
+// relative, per family), the Fig. 4 triviality test, the solver summary and the d.o.f. count.
 #pragma once
 
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "kernel/analysis/dof.h"
@@ -18,6 +20,14 @@ std::string reportMarkdown(const analysis::QualityReport& q, const analysis::Qua
                            const solve::Summary* summary, const analysis::DofCount* dof,
                            const std::string& jobName, const std::string& jobFile);
 std::string dofText(const analysis::DofCount& dof);
+// The "triviality" object of quality.json (null when the test does not apply); the same object
+// in every report (`hexweb run`, `check`, `planar`, `deform`).
+nlohmann::json trivialityJson(const std::optional<planar::TrivialityReport>& t);
+// One line for a summary: "Fig. 4 triviality test: not trivial (...)", "... TRIVIAL (...)" or
+// "... does not apply (...)".
+std::string trivialityLine(const std::optional<planar::TrivialityReport>& t);
+// The warning for a trivial web: a projection of a line web, which exists on every surface.
+std::string trivialityWarning(const planar::TrivialityReport& t);
 // The paper's column name of a quality figure (Fig. 11): "planarity" -> "m_planar".
 const char* figureLabel(const std::string& name);
 

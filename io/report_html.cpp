@@ -254,6 +254,34 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
                   {"bboxDiagonal", q.bboxDiagonal},
                   {"meanEdge", q.meanEdge},
                   {"rows", rows}};
+  // The Fig. 4 picture: Z and its projections onto the planes (finite Z), or per plane a
+  // segment along the direction (ideal Z); the verdict and its figures for the panel.
+  if (const auto& t = q.triviality) {
+    std::vector<Eigen::Vector3d> projections, segments;
+    for (const auto& f : t->planeFigures) {
+      projections.push_back(f.projection);
+      segments.push_back(f.segment[0]);
+      segments.push_back(f.segment[1]);
+    }
+    d["triviality"] = {
+        {"finite", t->finite},
+        {"trivial", t->trivial},
+        {"planes", t->planes},
+        {"Z", t->finite ? pointsJson({t->Z}, origin, step) : json(nullptr)},
+        {"direction", {t->direction.x(), t->direction.y(), t->direction.z()}},
+        {"distanceDiagonals", t->finite ? json(t->distanceInDiagonals) : json(nullptr)},
+        {"maxSpread", t->maxSpread},
+        {"rmsSpread", t->rmsSpread},
+        {"quantile", t->quantile},
+        {"quantileSpread", t->quantileSpread},
+        {"tolerance", t->tolerance},
+        {"projections", t->finite ? pointsJson(projections, origin, step) : json::array()},
+        {"segments", pointsJson(segments, origin, step)},
+        {"text", trivialityLine(t)},
+        {"warning", t->trivial ? json(trivialityWarning(*t)) : json(nullptr)}};
+  } else {
+    d["triviality"] = nullptr;
+  }
   d["colormap"] = heatStops();
   d["familyColors"] = json::array({{0.17, 0.42, 0.69}, {0.80, 0.36, 0.13}, {0.18, 0.55, 0.35}});
 

@@ -1,8 +1,9 @@
 // report.html of a run (issue 7): one self-contained page (three.js and the viewer inlined, no
 // network at view time) showing the web in 3D, colored by family or by the quality figures of
 // the paper's Fig. 11 per polyline, with the reference surface, the boundary curve, the fitted
-// planes and circles, and the quality table. Opened with ?still=top|front|iso[&color=KEY] it
-// shows one fixed view for a PNG (io/viewer/render_still.mjs).
+// planes and circles, the quality table and the Fig. 4 triviality picture (Z and its
+// projections onto the planes, or segments along an ideal Z's direction). Opened with
+// ?still=top|front|iso[&color=KEY] it shows one fixed view for a PNG (io/viewer/render_still.mjs).
 #pragma once
 
 #include <array>

@@ -30,6 +30,9 @@ int cmdRun(const std::string& jobFile, const std::string& outDir, const CommonFl
   if (!flags.quiet)
     std::fprintf(stderr, "hexweb: %s: reference loaded in %.2f s\n", lj.job.name.c_str(),
                  lj.loadSeconds);
+  if (!flags.quiet)
+    for (const std::string& d : lj.job.chosenDefaults)
+      std::fprintf(stderr, "hexweb: default %s\n", d.c_str());
   auto progress = [&](const solve::IterationInfo& it, const std::vector<std::string>& names) {
     if (flags.quiet) return;
     std::fprintf(stderr, "iter %3d  %s  E %.6e  mu %.2e  %.3f s |", it.iteration,
@@ -45,6 +48,10 @@ int cmdRun(const std::string& jobFile, const std::string& outDir, const CommonFl
                  solve::toString(r.summary.termination), r.summary.iterations, r.summary.timeTotal,
                  r.quality.numVertices);
     printFigures(r.quality);
+    std::fprintf(stderr, "  %s\n", io::trivialityLine(r.quality.triviality).c_str());
+    // A trivial planar web exists on every surface (paper Sec. 2): say so, not just in a figure.
+    if (r.quality.triviality && r.quality.triviality->trivial)
+      std::fprintf(stderr, "hexweb: %s\n", io::trivialityWarning(*r.quality.triviality).c_str());
     std::fprintf(stderr, "hexweb: wrote %s\n", outDir.c_str());
   }
   if (flags.json)

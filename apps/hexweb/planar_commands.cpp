@@ -9,13 +9,13 @@
 #include "io/job.h"
 #include "io/output_dir.h"
 #include "io/planar_file.h"
+#include "io/report.h"
 #include "io/report_html.h"
 #include "io/web_io.h"
 #include "kernel/analysis/quality.h"
 #include "kernel/deform/deformation.h"
 #include "kernel/planar/cor4_constraints.h"
 #include "kernel/planar/plane_web.h"
-#include "kernel/planar/triviality.h"
 
 namespace hexweb::app {
 namespace {
@@ -80,9 +80,9 @@ Json constraintsJson(const io::PlanarFile& P, const std::optional<planar::Planar
   return j;
 }
 
-Json qualityJson(const lattice::Web& web) {
+// `q` is measureQuality of `web` (its triviality test is the one of every report).
+Json qualityJson(const lattice::Web& web, const analysis::QualityReport& q) {
   const planar::PlanarityReport Q = planar::webPlanarity(web);
-  const planar::TrivialityReport T = planar::trivialityTest(web);
   Json fam = Json::array();
   for (int r = 0; r < 3; ++r) {
     const auto& F = Q.family[r];
@@ -96,30 +96,26 @@ Json qualityJson(const lattice::Web& web) {
           {"vertices", web.lattice.numVertices()},
           {"bbox_diagonal", Q.bboxDiagonal},
           {"families", fam},
-          {"triviality",
-           {{"trivial", T.trivial},
-            {"Z", vec(T.Z)},
-            {"rank", T.rank},
-            {"planes", T.planes},
-            {"max_spread", T.maxSpread},
-            {"rms_spread", T.rmsSpread},
-            {"relative_spread", T.relativeSpread}}}};
+          {"triviality", io::trivialityJson(q.triviality)}};
 }
 
 // Writes the common files of a planar web into `out`.
 void addWebFiles(io::OutputDir& out, const io::PlanarFile& P,
                  const std::optional<planar::PlanarWebSurface>& surface, const lattice::Web& web,
-                 Json* constraints, Json* quality) {
+                 Json* constraints, Json* quality,
+                 std::optional<planar::TrivialityReport>* triviality) {
   *constraints = constraintsJson(P, surface, 101);
-  *quality = qualityJson(web);
+  const analysis::QualityReport q = analysis::measureQuality(web, {});
+  *quality = qualityJson(web, q);
   out.add("web.json", io::webToJson(web));
   out.add("web.obj", io::webToObj(web));
   if (surface) out.add("curves.json", io::planarToJson(*surface, P.domain, P.h, P.name, P.units));
   out.add("constraints.json", constraints->dump(1) + "\n");
   out.add("quality.json", quality->dump(1) + "\n");
   // The picture beside the numbers: the sampled web coloured by its planarity.
-  out.add("report.html", io::reportHtml(web, analysis::measureQuality(web, {}), nullptr, nullptr,
+  out.add("report.html", io::reportHtml(web, q, nullptr, nullptr,
                                         P.name.empty() ? P.file.filename().string() : P.name));
+  *triviality = q.triviality;
 }
 
 template <class F>
@@ -141,7 +137,8 @@ int guarded(const char* command, const fs::path& file, F&& body) {
   }
 }
 
-void printSummary(const char* what, const Json& constraints, const Json& quality) {
+void printSummary(const char* what, const Json& constraints, const Json& quality,
+                  const std::optional<planar::TrivialityReport>& triviality) {
   const Json& d = constraints["denominator"];
   std::fprintf(stderr, "%s: %d vertices, denominator in [%.4g, %.4g]%s\n", what,
                quality["vertices"].get<int>(), d["min"].get<double>(), d["max"].get<double>(),
@@ -156,9 +153,9 @@ void printSummary(const char* what, const Json& constraints, const Json& quality
     std::fprintf(stderr, "  family %d: %d polylines, planarity relative %.3g\n",
                  f["family"].get<int>(), f["polylines"].get<int>(),
                  f["planarity"]["relative"].get<double>());
-  std::fprintf(stderr, "  triviality (Fig. 4): %s, relative spread %.3g\n",
-               quality["triviality"]["trivial"].get<bool>() ? "trivial" : "not trivial",
-               quality["triviality"]["relative_spread"].get<double>());
+  std::fprintf(stderr, "  %s\n", io::trivialityLine(triviality).c_str());
+  if (triviality && triviality->trivial)
+    std::fprintf(stderr, "  %s\n", io::trivialityWarning(*triviality).c_str());
 }
 
 }  // namespace
@@ -169,9 +166,10 @@ int runPlanarCommand(const fs::path& file, const fs::path& outDir, bool quiet, b
     const lattice::Web web = planar::sampleWeb(P.planes, P.domain, P.h);
     io::OutputDir out(outDir);
     Json constraints, quality;
-    addWebFiles(out, P, P.surface, web, &constraints, &quality);
+    std::optional<planar::TrivialityReport> triviality;
+    addWebFiles(out, P, P.surface, web, &constraints, &quality, &triviality);
     out.commit();
-    if (!quiet) printSummary("hexweb planar", constraints, quality);
+    if (!quiet) printSummary("hexweb planar", constraints, quality, triviality);
     if (json) std::cout << Json{{"constraints", constraints}, {"quality", quality}}.dump(1) << "\n";
     return 0;
   });
@@ -195,7 +193,8 @@ int runDeformCommand(const fs::path& file, const fs::path& outDir, bool quiet, b
                          {"distance", S.targetDistances[i]}});
     io::OutputDir out(outDir);
     Json constraints, quality;
-    addWebFiles(out, P, P.surface, web, &constraints, &quality);
+    std::optional<planar::TrivialityReport> triviality;
+    addWebFiles(out, P, P.surface, web, &constraints, &quality, &triviality);
     const double diag = quality["bbox_diagonal"].get<double>();
     Json summary = {{"format", "hexweb-deform-summary/1"},
                     {"termination", S.termination},
@@ -218,7 +217,8 @@ int runDeformCommand(const fs::path& file, const fs::path& outDir, bool quiet, b
                     {"targets", targets},
                     {"max_auxiliary_displacement", S.maxAuxiliaryDisplacement},
                     {"max_far_displacement", S.maxFarDisplacement},
-                    {"bbox_diagonal", diag}};
+                    {"bbox_diagonal", diag},
+                    {"triviality", quality["triviality"]}};
     out.add("summary.json", summary.dump(1) + "\n");
     out.commit();
     if (!quiet) {
@@ -227,7 +227,7 @@ int runDeformCommand(const fs::path& file, const fs::path& outDir, bool quiet, b
         std::fprintf(stderr, "  target at (%g, %g): distance %.4g (%.3g of bbox)\n",
                      t["uv"][0].get<double>(), t["uv"][1].get<double>(),
                      t["distance"].get<double>(), t["distance"].get<double>() / diag);
-      printSummary("  deformed web", constraints, quality);
+      printSummary("  deformed web", constraints, quality, triviality);
     }
     if (json) std::cout << summary.dump(1) << "\n";
     if (!S.success) {

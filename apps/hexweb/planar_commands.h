@@ -1,9 +1,10 @@
 // `hexweb planar FILE -o DIR` and `hexweb deform FILE -o DIR` (ARCHITECTURE.md, Command line).
 // planar writes web.json, web.obj, curves.json (hexweb-planar/1; only for curve webs),
 // constraints.json (Prop. 3 / Cor. 4 report) and quality.json (planarity per family, Fig. 4
-// triviality); deform writes the same for the deformed web plus summary.json (solver summary
-// and the distance of every dragged point to its target). Exit 0 ok, 2 bad input (message on
-// stderr, nothing written), 1 internal failure or a failed solve.
+// triviality, the object of io::trivialityJson) and report.html; deform writes the same for the
+// deformed web plus summary.json (solver summary, the distance of every dragged point to its
+// target, the triviality object). Exit 0 ok, 2 bad input (message on stderr, nothing
+// written), 1 internal failure or a failed solve.
 #pragma once
 
 #include <filesystem>

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -186,8 +188,16 @@ lattice::Web cylinderWeb(const LoadedJob& lj) {
     const double t = rows > 1 ? static_cast<double>(p.i) / (rows - 1) : 0.5;
     const double a = 2.0 * M_PI * (p.j + 0.5 * p.i) / around;
     const Eigen::Vector3d onAxis = c0 + t * (c1 - c0);
-    const Eigen::Vector3d out = onAxis + 3.0 * far * (std::cos(a) * u + std::sin(a) * w);
-    web.V.row(v) = lj.surface->closest(out).point.transpose();
+    const Eigen::Vector3d dir = std::cos(a) * u + std::sin(a) * w;
+    // The wall nearest to a point far out on the line through the axis at this height and
+    // angle: the vertex keeps its height (the closest point from far out would slide a waisted
+    // tower's vertices onto its widest rim). Where the line misses that side (a gap in the
+    // mesh), the closest point.
+    const Eigen::Vector3d out = onAxis + 3.0 * far * dir;
+    const auto hit = lj.surface->lineHit(out, dir);
+    web.V.row(v) =
+        (hit && (hit->point - onAxis).dot(dir) > 0.0 ? hit->point : lj.surface->closest(out).point)
+            .transpose();
   }
   return web;
 }
@@ -264,20 +274,20 @@ lattice::Web initialWeb(const LoadedJob& lj) {
                                                      : lattice::Lattice::triangle(s[0]);
       web = flatDomain(lj, L, frame, job.lattice.spacing);
     }
-    if (job.init.method == "closest" && domain != "cylinder") {
-      // Each lattice point to its closest point of the reference: not a trivial planar web.
-      for (int v = 0; v < web.V.rows(); ++v)
-        web.V.row(v) = lj.surface->closest(web.V.row(v).transpose()).point.transpose();
-    } else if (job.init.method == "project" && domain != "cylinder") {
-      if (!lj.surface) inputError(job, "init.method", "'project' needs reference.surface");
-      // Along the normal of the lattice's plane, so that the web covers the whole surface
-      // (a closest-point projection from the plane bunches up on steep parts); where the line
-      // misses the surface, the closest point.
+    const bool closest = job.init.method == "closest";
+    if ((closest || job.init.method == "project") && domain != "cylinder") {
+      if (!lj.surface)
+        inputError(job, "init.method", "'" + job.init.method + "' needs reference.surface");
+      // project: along the normal of the lattice's plane, so that the web covers the whole
+      // surface (a trivial planar web: a parallel projection of the flat lattice, paper Sec. 2).
+      // closest: each lattice point to its closest point of the reference, which is not a
+      // projection along one direction or from one point (a non-trivial start).
       for (int v = 0; v < web.V.rows(); ++v) {
         const Eigen::Vector3d p = web.V.row(v).transpose();
         const auto hit = lj.surface->lineHit(p, frame.e3);
         if (hit) {
-          web.V.row(v) = hit->point.transpose();
+          const Eigen::Vector3d q = closest ? lj.surface->closest(p).point : hit->point;
+          web.V.row(v) = q.transpose();
         } else {
           // Past the reference's border (a lattice margin): level with the closest point
           // there, at the lattice point's place in the plane, so that the margin does not
@@ -352,6 +362,55 @@ void checkSelections(const io::JobSpec& job, const lattice::Lattice& L) {
   }
 }
 
+// The default stopping rule (solver.stop "figures"): the solve ends when the figures stop
+// improving, not at an iteration count. After every accepted iteration the figures of what the
+// job asks for (κg, planarity, circularity, proximity, boundary; relative) are measured. One
+// still improves while the best of the last kStallPatience iterations is below (1 − kFigureGain)
+// of the best before them and that best is above the figure's floor, a resolution no
+// fabrication sees and at least 5 times below the paper's tightest figure in Fig. 11: κg·D =
+// 0.01 (a radius of 100 diagonals), 1e-5 of the diagonal for planarity and circularity (0.45 mm
+// on a 45 m web), 2e-5 for distances. Fairness is not watched: it is the balance the weights
+// set, not a goal. Once nothing improves, the solve stops.
+constexpr int kStallPatience = 3;
+constexpr double kFigureGain = 0.10;  // over kStallPatience iterations
+
+class FigureStall {
+ public:
+  explicit FigureStall(int patience) : patience_(patience) {}
+  bool enabled() const { return patience_ > 0; }
+  // Records the figures of one iterate; true when none of them improves any more.
+  bool push(const analysis::QualityReport& q) {
+    if (!enabled()) return false;
+    std::vector<double> f;
+    for (const analysis::Figure* fig : watched(q))
+      f.push_back(fig->applies() ? *fig->relative() : 0.0);
+    history_.push_back(std::move(f));
+    const size_t n = history_.size(), window = static_cast<size_t>(patience_);
+    if (n <= window) return false;
+    static constexpr double kFloor[] = {1e-2, 1e-5, 1e-5, 2e-5, 2e-5};
+    for (size_t k = 0; k < history_.back().size(); ++k) {
+      double before = std::numeric_limits<double>::infinity(), recent = before;
+      for (size_t t = 0; t < n; ++t) {
+        double& best = t + window < n ? before : recent;
+        best = std::min(best, history_[t][k]);
+      }
+      if (before > kFloor[k] && recent < before * (1.0 - kFigureGain)) return false;
+    }
+    return true;
+  }
+  std::string message() const {
+    return "figures stopped improving (none by " + std::to_string(int(kFigureGain * 100)) +
+           "% in " + std::to_string(patience_) + " iterations)";
+  }
+
+ private:
+  static std::array<const analysis::Figure*, 5> watched(const analysis::QualityReport& q) {
+    return {&q.kappaG, &q.planarity, &q.circularity, &q.proximity, &q.boundary};
+  }
+  int patience_;
+  std::vector<std::vector<double>> history_;  // per iterate, the watched figures
+};
+
 // One level of the solve: the job's terms on `web` (its lattice and positions), solved in place.
 // indexScale: see selected(). With `final`, the fitted planes and circles go into web.info and
 // the job's quality targets may stop the solve.
@@ -375,17 +434,10 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
       if (name == "max_kappa_g") limit *= 0.5;
       if (name == "fairness_ii" || name == "fairness_iii") limit *= 2.0;
     }
-  // Already there (a good coarse solution): nothing to do, unless planes or circles are to be
-  // fitted and stored with the result.
-  const bool fits = std::any_of(job.properties.begin(), job.properties.end(),
-                                [](const io::PropertySpec& p) { return p.property != "geodesic"; });
-  if (final && !fits && !targets.empty() && meetsTargets(start, targets) &&
-      meetsTargets(analysis::measureQuality(web, qreq), targets)) {
-    solve::Summary summary;
-    summary.termination = solve::Termination::Converged;
-    summary.message = "quality targets reached";
-    return summary;
-  }
+  // Already there (a good coarse solution carried to this level): no iteration; the planes and
+  // circles the terms fit at construction are stored as they are.
+  const bool atTargets = !targets.empty() && meetsTargets(start, targets) &&
+                         meetsTargets(analysis::measureQuality(web, qreq), targets);
   const double scale = start.meanEdge > 0 ? start.meanEdge : 1.0;
   // The paper's weights (Fig. 11) are for a web scaled to bounding-box size 1. Distances stay in
   // job units here, so every term's energy carries D²; f_geod = Σ(Δω/e)² scales as 1/D² and so
@@ -520,22 +572,46 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
                                                          : solve::Options::LinearSolver::Auto;
   std::vector<std::string> names;
   for (const auto& t : problem.terms()) names.push_back(t->name());
-  bool targetsReached = false;
+  bool targetsReached = false, stalled = false;
   lattice::Web probe = web;
+  FigureStall stall(job.solver.stopWhenFiguresStall ? kStallPatience : 0);
   opt.callback = [&](const solve::IterationInfo& it) {
     if (progress) progress(it, names);
-    if (targets.empty() || !it.accepted) return true;
+    if (!it.accepted) return true;
+    if (targets.empty() && !stall.enabled()) return true;
     for (int v = 0; v < probe.V.rows(); ++v)
       probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];
-    // The distance figures only once the others hold.
-    targetsReached = meetsTargets(analysis::measureQuality(probe, cheap), targets) &&
-                     meetsTargets(analysis::measureQuality(probe, qreq), targets);
-    return !targetsReached;
+    // The distance figures only once the others hold, or for the stopping rule.
+    const analysis::QualityReport shape = analysis::measureQuality(probe, cheap);
+    std::optional<analysis::QualityReport> all;
+    if (!targets.empty() && meetsTargets(shape, targets)) {
+      all = analysis::measureQuality(probe, qreq);
+      targetsReached = meetsTargets(*all, targets);
+      if (targetsReached) return false;
+    }
+    if (!stall.enabled()) return true;
+    if (!all) all = analysis::measureQuality(probe, qreq);
+    stalled = stall.push(*all);
+    return !stalled;
   };
-  solve::Summary summary = solve::solveLevenbergMarquardt(problem, opt);
+  solve::Summary summary;
+  if (atTargets) {
+    summary.termination = solve::Termination::Converged;
+    summary.termNames = names;
+    summary.initialTermEnergies = summary.finalTermEnergies = problem.termEnergies(problem.x());
+    for (double e : summary.finalTermEnergies) summary.finalEnergy += e;
+    summary.initialEnergy = summary.finalEnergy;
+    summary.numVariables = static_cast<int>(problem.x().size());
+    targetsReached = true;
+  } else {
+    summary = solve::solveLevenbergMarquardt(problem, opt);
+  }
   if (targetsReached) {
     summary.termination = solve::Termination::Converged;
     summary.message = "quality targets reached";
+  } else if (stalled) {
+    summary.termination = solve::Termination::Converged;
+    summary.message = stall.message();
   }
   if (!summary.usable()) throw std::runtime_error("solver failed: " + summary.message);
   web.V = problem.positions();
@@ -571,7 +647,9 @@ RunResult runJob(const LoadedJob& lj,
 
   // Nested iteration (solver.levels): the chain of coarser lattices, solved coarsest first.
   std::vector<lattice::Lattice> chain{res.initial.lattice};
-  while (static_cast<int>(chain.size()) < job.solver.levels) {
+  res.levels =
+      job.solver.levels > 0 ? job.solver.levels : io::levelsFor(res.initial.lattice.numVertices());
+  while (static_cast<int>(chain.size()) < res.levels) {
     auto coarse = lattice::coarsen(chain.back());
     if (!coarse || coarse->numVertices() < 64) break;
     chain.push_back(std::move(*coarse));
@@ -603,6 +681,7 @@ RunResult runJob(const LoadedJob& lj,
   const double left = job.solver.timeLimitS - since(tSolve);
   res.summary =
       solveLevel(lj, res.web, 1, true, std::max(left, 1e-3), job.solver.maxIterations, progress);
+  res.levels = static_cast<int>(chain.size());
   if (!coarseNote.empty()) res.summary.message += " (after coarse levels: " + coarseNote + ")";
   res.quality = analysis::measureQuality(res.web, qreq);
   if (job.boundary.enabled && job.boundary.trim && lj.boundary) {

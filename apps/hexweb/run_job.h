@@ -35,6 +35,7 @@ struct RunResult {
   analysis::QualityReport quality;
   analysis::DofCount dof;
   double initSeconds = 0.0;
+  int levels = 1;  // nested iteration levels solved (solver.levels, or chosen from #V)
   // boundary.trim: the web cut to the boundary curve (paper Fig. 7) and its figures, measured
   // as for a web that ends at the curve (its vertices to the reference, the curve to its rim).
   bool trimmed = false;

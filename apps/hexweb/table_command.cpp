@@ -117,12 +117,21 @@ struct Failing {
 struct RowResult {
   size_t index = 0;  // in the manifest
   const io::Fig11Row* row = nullptr;
-  std::string stem;  // output folder DIR/<stem>/
-  std::vector<double> seconds;
+  std::string stem;             // output folder DIR/<stem>/
+  std::vector<double> seconds;  // load + init + solve of the job as it is (to its own stop)
   double medianSeconds = 0.0;
+  // The same job stopped at the paper's figures (solver.targets = this row of Fig. 11), and
+  // whether the start web already meets them (the thresholds are loose: a start that does is
+  // no optimization at all).
+  std::vector<double> secondsToPaper;
+  double medianToPaper = 0.0;
+  bool startMeetsPaper = false;
   int vertices = 0;
   std::map<std::string, std::optional<double>> figures;  // relative, by quality.json name
   std::map<std::string, std::vector<double>> weights;    // distinct job weights per column
+  // The Fig. 4 test where it applies: a planar row met by a trivial planar web (a projection of
+  // a line web, which exists on every surface) does not reproduce the paper.
+  std::optional<planar::TrivialityReport> triviality;
   std::vector<Failing> failing;
   bool meets() const { return failing.empty(); }
 };
@@ -158,6 +167,15 @@ void compare(RowResult& r) {
     const std::optional<double> v = ours == r.figures.end() ? std::nullopt : ours->second;
     if (!v || *v > paper->second) r.failing.push_back({name, v, paper->second});
   }
+  if (r.triviality && r.triviality->trivial)
+    r.failing.push_back({"fig4", r.triviality->quantileSpread, r.triviality->tolerance});
+}
+
+// The Fig. 4 cell: the verdict and the homogeneous spread it was judged by.
+std::string fig4Text(const RowResult& r) {
+  if (!r.triviality) return "";
+  return std::string(r.triviality->trivial ? "TRIVIAL" : "not trivial") + " (" +
+         sig3(r.triviality->quantileSpread) + ")";
 }
 
 std::string columnLabel(const std::string& column) {
@@ -165,13 +183,18 @@ std::string columnLabel(const std::string& column) {
 }
 
 std::string verdict(const RowResult& r) {
-  if (r.meets()) return "meets the paper in every column";
+  if (r.meets())
+    return std::string("meets the paper in every column") +
+           (r.startMeetsPaper ? " (so does its start web, before any iteration)" : "");
   std::string s = "does not meet the paper in ";
   for (size_t k = 0; k < r.failing.size(); ++k) {
     const Failing& f = r.failing[k];
     s += k ? ", " : "";
     if (f.column == "vertices")
       s += "#V (" + std::to_string(r.vertices) + " < " + std::to_string(*r.row->vertices) + ")";
+    else if (f.column == "fig4")
+      s += "Fig. 4: a trivial planar web (homogeneous spread " + sig3(*f.ours) +
+           " <= " + sig3(f.paper) + ")";
     else if (!f.ours)
       s += columnLabel(f.column) + " (not measured; paper " + sig3(f.paper) + ")";
     else
@@ -203,36 +226,43 @@ std::string markdown(const Header& h, const std::vector<RowResult>& rows) {
     << " per row\n\n";
   o << "Figures are relative (the web scaled to bounding-box diagonal 1), w is the normalized "
        "weight of the term behind each column. \"ours\": this run, T the median wall time of "
-       "load + init + solve; \"paper\": the paper's Fig. 11 (2011 hardware). speed-up = the "
-       "paper's T / ours.\n\n";
-  o << "| Fig | | #V | T [s] |";
+       "load + init + solve of the job as it is (to its own stop: the figures shown), T paper "
+       "the same job stopped as soon as it meets the paper's figures (\"(start)\": the start web "
+       "already does, the thresholds being loose); \"paper\": the paper's Fig. 11 (2011 "
+       "hardware). speed-up = the paper's T / our T. Fig. 4: the triviality test of planar webs "
+       "(paper Sec. 2) with the "
+       "homogeneous spread of 90% of the planes; a trivial planar web (all planes through one "
+       "point or one direction: a projected line web, which exists on every surface) meets the "
+       "figures without showing what the paper shows, so such a row does not count as met.\n\n";
+  o << "| Fig | | #V | T [s] | T paper [s] |";
   for (const std::string& name : io::fig11Figures()) o << " " << io::figureLabel(name) << " | w |";
-  o << " speed-up |\n|---|---|---:|---:|";
+  o << " Fig. 4 | speed-up |\n|---|---|---:|---:|---:|";
   for (size_t k = 0; k < io::fig11Figures().size(); ++k) o << "---:|---:|";
-  o << "---:|\n";
+  o << "---|---:|\n";
   for (const RowResult& r : rows) {
     const io::Fig11Row& p = *r.row;
     o << "| " << mdCell(p.figure) << " | ours | " << r.vertices << " | "
-      << secondsText(r.medianSeconds) << " |";
+      << secondsText(r.medianSeconds) << " | " << secondsText(r.medianToPaper)
+      << (r.startMeetsPaper ? " (start)" : "") << " |";
     for (const std::string& name : io::fig11Figures()) {
       const auto f = r.figures.find(name);
       const auto w = r.weights.find(name);
       o << " " << (f != r.figures.end() && f->second ? sig3(*f->second) : "") << " | "
         << (w != r.weights.end() ? weightsText(w->second) : "") << " |";
     }
-    o << " "
+    o << " " << fig4Text(r) << " | "
       << (p.seconds && r.medianSeconds > 0 ? ratioText(*p.seconds / r.medianSeconds) + "×" : "")
       << " |\n";
     o << "| " << mdCell(p.figure) << " | paper | "
       << (p.vertices ? std::to_string(*p.vertices) : "") << " | "
-      << (p.seconds ? secondsText(*p.seconds) : "") << " |";
+      << (p.seconds ? secondsText(*p.seconds) : "") << " | |";
     for (const std::string& name : io::fig11Figures()) {
       const auto f = p.figures.find(name);
       const auto w = p.weights.find(name);
       o << " " << (f != p.figures.end() ? sig3(f->second) : "") << " | "
         << (w != p.weights.end() ? sig3(w->second) : "") << " |";
     }
-    o << "  |\n";
+    o << " |  |\n";
   }
   o << "\n";
   for (const RowResult& r : rows)
@@ -284,9 +314,16 @@ std::string tableJson(const Header& h, const std::vector<RowResult>& rows) {
          {"ours", ours},
          {"paper", paper},
          {"median_seconds", r.medianSeconds},
+         {"median_seconds_to_paper", r.medianToPaper},
+         {"run_seconds_to_paper", r.secondsToPaper},
+         {"start_meets_paper", r.startMeetsPaper},
          {"run_seconds", r.seconds},
          {"speedup",
           p.seconds && r.medianSeconds > 0 ? OJson(*p.seconds / r.medianSeconds) : OJson(nullptr)},
+         {"triviality", r.triviality ? OJson{{"trivial", r.triviality->trivial},
+                                             {"quantile_spread", r.triviality->quantileSpread},
+                                             {"tolerance", r.triviality->tolerance}}
+                                     : OJson(nullptr)},
          {"meets", r.meets()},
          {"failing", failing},
          {"verdict", verdict(r)}});
@@ -385,6 +422,20 @@ int runTableCommand(const TableOptions& opt) {
         last.emplace(loadJob(row.job));
         lastRun.emplace(runJob(*last, {}));
         r.seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        // Again from the loaded reference, stopped at the paper's figures.
+        const auto own = last->job.solver.targets;
+        last->job.solver.targets.assign(row.figures.begin(), row.figures.end());
+        const Clock::time_point t1 = Clock::now();
+        const RunResult toPaper = runJob(*last, {});
+        r.secondsToPaper.push_back(last->loadSeconds +
+                                   std::chrono::duration<double>(Clock::now() - t1).count());
+        last->job.solver.targets = own;
+        r.startMeetsPaper = true;
+        for (const analysis::Figure* f : toPaper.initialQuality.figures()) {
+          const auto paper = row.figures.find(f->name);
+          if (paper != row.figures.end() && (!f->applies() || *f->relative() > paper->second))
+            r.startMeetsPaper = false;
+        }
       } catch (const io::InputError& e) {
         throw io::InputError(manifest.file + ": " + io::Fig11Manifest::rowPath(r.index) +
                              " (Fig. " + row.figure + "): " + e.what());
@@ -398,7 +449,9 @@ int runTableCommand(const TableOptions& opt) {
                      r.seconds.back(), solve::toString(lastRun->summary.termination));
     }
     r.medianSeconds = median(r.seconds);
+    r.medianToPaper = median(r.secondsToPaper);
     r.vertices = lastRun->quality.numVertices;
+    r.triviality = lastRun->quality.triviality;
     for (const analysis::Figure* f : lastRun->quality.figures())
       r.figures[f->name] = f->applies() ? f->relative() : std::nullopt;
     compare(r);

@@ -1,7 +1,8 @@
 // The viewer of report.html (issue 7): the web of a hexweb run in 3D with orbit controls, its
 // members colored by family or by a quality figure (legend with scale), the translucent
 // reference surface, the boundary curve, fitted planes and circles as light curves over the web
-// (paper Fig. 6) and the Fig. 11 table. The data is the JSON that io/report_html.cpp embeds.
+// (paper Fig. 6), the Fig. 11 table and the Fig. 4 triviality picture (Z and its projections
+// onto the planes). The data is the JSON that io/report_html.cpp embeds.
 // ?still=top|front|iso[&color=KEY] renders one fixed view for a PNG (see render_still.mjs).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
@@ -241,6 +242,68 @@ function updateFits() {
   scene.add(fitsObject);
 }
 
+// ---- Fig. 4 triviality test: Z (red) and its projections onto the planes (yellow), with rays
+// from the polylines to them; for an ideal Z one segment per plane along the direction. A
+// trivial web: the projections concentrate in Z, the segments are all parallel.
+const T = D.triviality;
+let trivialityObjects = [];
+function centred(a) {
+  const x = decode(a, D.scale), out = new Float32Array(x.length);
+  for (let k = 0; k < x.length; ++k) out[k] = x[k] - center[k % 3];
+  return out;
+}
+function pointsObject(positions, color, size) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+  const o = new THREE.Points(g, new THREE.PointsMaterial({ color, size, sizeAttenuation: false,
+    depthTest: false, transparent: true }));
+  o.renderOrder = 8;  // over the web: the picture is about where they lie, not what hides them
+  return o;
+}
+function updateTriviality() {
+  for (const o of trivialityObjects) { scene.remove(o); o.geometry.dispose(); }
+  trivialityObjects = [];
+  const shown = !!T && $('showTriviality').checked;
+  sceneState.triviality = T ? { shown, finite: T.finite, trivial: T.trivial, planes: T.planes,
+    points: 0, segments: 0 } : null;
+  if (!shown) return;
+  const segs = centred(T.segments);
+  if (segs.length) {
+    const o = lineObject(segs, null, T.finite ? 1 : Math.max(1.5, lineWidth() * 0.6), 7,
+      T.finite ? 0xc9a400 : 0xf2b705);
+    trivialityObjects.push(o);
+    sceneState.triviality.segments = segs.length / 6;
+  }
+  if (T.finite) {
+    trivialityObjects.push(pointsObject(centred(T.projections), 0xf2c200, 5));
+    trivialityObjects.push(pointsObject(centred(T.Z), 0xd62020, 10));
+    sceneState.triviality.points = T.projections.length / 3 + 1;
+  }
+  for (const o of trivialityObjects) scene.add(o);
+}
+function trivialityPanel() {
+  const el = $('triviality');
+  el.textContent = '';
+  if (!T) {
+    el.textContent = 'Fig. 4 triviality test: does not apply (no planes of two families).';
+    return;
+  }
+  const head = document.createElement('div');
+  head.textContent = `Fig. 4: ${T.trivial ? 'TRIVIAL' : 'not trivial'}: spread of
+    ${Math.round(100 * T.quantile)}% of the ${T.planes} planes ${fmt(T.quantileSpread)}
+    (tolerance ${fmt(T.tolerance)}, max ${fmt(T.maxSpread)}), Z ${T.finite
+    ? `${fmt(T.distanceDiagonals)} diagonals from the web` : 'at infinity'}`;
+  if (T.trivial) head.className = 'warn';
+  head.title = T.text;
+  el.appendChild(head);
+  if (T.warning) {
+    const w = document.createElement('div');
+    w.className = 'warn';
+    w.textContent = T.warning;
+    el.appendChild(w);
+  }
+}
+
 // ---- color modes
 const figures = D.figures.filter((f) => polylines.some((pl) => pl.values[f.key] != null));
 const select = $('colorBy');
@@ -442,6 +505,10 @@ askedOnly.addEventListener('change', recolor);
 $('showSurface').addEventListener('change', () => { if (surface) surface.visible = $('showSurface').checked; render(); });
 $('showBoundary').addEventListener('change', () => { if (boundary) boundary.visible = $('showBoundary').checked; render(); });
 $('showFits').addEventListener('change', () => { updateFits(); render(); });
+$('showTriviality').addEventListener('change', () => { updateTriviality(); render(); });
+$('showTriviality').disabled = !T;
+if (params.get('triviality') === '1' && T) $('showTriviality').checked = true;
+trivialityPanel();
 $('showSurface').disabled = !surface;
 $('showBoundary').disabled = !boundary;
 $('lineWidth').addEventListener('input', () => {
@@ -449,6 +516,7 @@ $('lineWidth').addEventListener('input', () => {
   if (fat !== lineWidth() > 1) buildFamilyObjects();
   for (const f of families) if (f.object && f.object.isLineSegments2) f.object.material.linewidth = lineWidth();
   updateFits();
+  updateTriviality();
   recolor();
 });
 for (const b of document.querySelectorAll('[data-view]'))
@@ -473,6 +541,7 @@ window.addEventListener('resize', () => {
 const tBuilt = performance.now();
 setView(still || 'iso');
 updateFits();
+updateTriviality();
 recolor();
 const tDrawn = performance.now();
 // Ready once the first frame has been presented (two animation frames later).

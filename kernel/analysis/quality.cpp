@@ -10,6 +10,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "kernel/planar/plane_web.h"
+
 namespace hexweb::analysis {
 
 namespace {
@@ -114,15 +116,9 @@ double horizontalityOf(const std::vector<Eigen::Vector3d>& points) {
 
 double verticalityOf(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 3) return 0.0;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : points) mean += p.head<2>();
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
-  for (const auto& p : points) C += (p.head<2>() - mean) * (p.head<2>() - mean).transpose();
-  const Eigen::Vector2d n =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvectors().col(0).normalized();
+  const lattice::Plane P = planar::verticalPlaneFit(points);
   double m = 0.0;
-  for (const auto& p : points) m = std::max(m, std::abs(n.dot(p.head<2>() - mean)));
+  for (const auto& p : points) m = std::max(m, std::abs(P.n.dot(p) - P.d));
   return m;
 }
 
@@ -247,6 +243,7 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
     }
   }
   q.meanEdge = edgeCount ? edgeSum / static_cast<double>(edgeCount) : 0.0;
+  q.triviality = planar::trivialityTest(web, request.triviality);
 
   // The web's triangles, for distances to the web surface.
   std::unique_ptr<reference::TriangleMeshIndex> webIndex;

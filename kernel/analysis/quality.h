@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kernel/lattice/web.h"
+#include "kernel/planar/triviality.h"
 #include "kernel/reference/surface.h"
 
 namespace hexweb::analysis {
@@ -37,6 +38,9 @@ struct QualityReport {
                        // QualityRequest::proximityReferenceToWeb, of its samples to the web)
   Figure boundary;     // max distance of boundary-curve samples to the web boundary (or, with
                        // QualityRequest::boundaryOnWeb, to the web surface)
+  // The Fig. 4 triviality test (kernel/planar/triviality.h), where it applies: planes of at
+  // least two families. Not a Fig. 11 column: it judges the web, not how well it was solved.
+  std::optional<planar::TrivialityReport> triviality;
   std::vector<const Figure*> figures() const {
     return {&kappaG, &planarity, &circularity, &fairnessII, &fairnessIII, &proximity, &boundary};
   }
@@ -59,6 +63,8 @@ struct QualityRequest {
   // the web's vertices to the reference.
   bool proximityReferenceToWeb = false;
   int proximitySamples = 20000;
+  // The Fig. 4 triviality test: tolerance of the verdict etc.
+  planar::TrivialityOptions triviality;
 };
 
 // Figures of `web`: polylines are judged by web.info[r][k].properties.

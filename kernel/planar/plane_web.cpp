@@ -92,6 +92,20 @@ lattice::Web sampleWeb(const PlaneWeb& web, const ParameterDomain& D, double h) 
   return W;
 }
 
+lattice::Plane verticalPlaneFit(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector2d m = Eigen::Vector2d::Zero();
+  for (const auto& p : points) m += p.head<2>();
+  m /= static_cast<double>(points.size());
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) C += (p.head<2>() - m) * (p.head<2>() - m).transpose();
+  const Eigen::Vector2d n2 =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvectors().col(0).normalized();
+  lattice::Plane P;
+  P.n = Eigen::Vector3d(n2.x(), n2.y(), 0.0);
+  P.d = n2.dot(m);
+  return P;
+}
+
 std::optional<lattice::Plane> fitPlane(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 3) return std::nullopt;
   Eigen::Vector3d m = Eigen::Vector3d::Zero();

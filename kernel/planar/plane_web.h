@@ -67,6 +67,9 @@ PlanarityReport webPlanarity(const lattice::Web& web);
 
 // Least-squares plane of points (PCA); nullopt for fewer than 3 points.
 std::optional<lattice::Plane> fitPlane(const std::vector<Eigen::Vector3d>& points);
+// The vertical plane through the least-squares line of the points' xy projections (the plane a
+// "vertical" polyline is asked to lie in, as analysis::verticalityOf measures it); >= 2 points.
+lattice::Plane verticalPlaneFit(const std::vector<Eigen::Vector3d>& points);
 double bboxDiagonal(const Eigen::MatrixX3d& V);
 
 }  // namespace hexweb::planar

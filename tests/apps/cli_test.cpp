@@ -69,6 +69,10 @@ json readJson(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
 }
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 // A gentle wave z = a sin(x) cos(y) as an OBJ triangle mesh.
 void writeWaveObj(const fs::path& p, int n = 40, double size = 20.0) {
@@ -390,11 +394,14 @@ TEST_P(NewSurfaces, PlanarWebMeetsFig11Row46) {
   EXPECT_LE(f["planarity"]["relative"].get<double>(), 0.009) << GetParam();
   EXPECT_LE(f["fairness_iii"]["relative"].get<double>(), 0.01) << GetParam();
   EXPECT_LE(f["proximity"]["relative"].get<double>(), 0.002) << GetParam();
-  // The start (the lattice moved onto the surface along its plane's normal) is a trivial
-  // planar web (paper Sec. 2); the optimizer trades some of that for fairness.
-  EXPECT_LT(f["fairness_iii"]["relative"].get<double>(),
-            q["initial_figures"]["fairness_iii"]["relative"].get<double>())
-      << GetParam() << ": the optimizer did not fair the web";
+  // The start (closest points of the flat lattice, the default for planar jobs) is not planar
+  // and not a trivial planar web (paper Sec. 2); the optimizer makes it planar and keeps it
+  // non-trivial.
+  EXPECT_LT(f["planarity"]["relative"].get<double>(),
+            0.1 * q["initial_figures"]["planarity"]["relative"].get<double>())
+      << GetParam() << ": the optimizer did not planarize the web";
+  ASSERT_TRUE(q["triviality"].is_object()) << GetParam();
+  EXPECT_FALSE(q["triviality"]["trivial"].get<bool>()) << GetParam();
   const json& terms = q["solver"]["terms"];
   EXPECT_LT(q["solver"]["final_energy"].get<double>(), q["solver"]["initial_energy"].get<double>());
   EXPECT_EQ(terms.size(), 5u);
@@ -505,6 +512,10 @@ TEST(Cli, ReferenceToWebProximity) {
   std::string job = planarJob("wave.obj", 600);
   job.replace(job.find("\"web-to-reference\""), std::string("\"web-to-reference\"").size(),
               "\"reference-to-web\", \"samples\": 3000");
+  // Without a boundary term the rim creeps outward for hundreds of iterations at ~1% each (m_prox
+  // 0.012 when the figures rule stops after 30, 0.0056 after 200); this test is about the
+  // measurement, so it runs to the iteration limit as before the figures rule.
+  job.insert(job.rfind('}'), R"(, "solver": { "stop": "energy" })");
   write(d / "job.json", job);
   const Result r =
       runHexweb("run " + (d / "job.json").string() + " -o " + (d / "out").string() + " --quiet");
@@ -553,4 +564,45 @@ TEST(Cli, PlanarizesANonTrivialStart) {
   EXPECT_LE(f["proximity"]["relative"].get<double>(), 0.002);
   const Recomputed rc = recompute(readJson(d / "out" / "web.json"));
   EXPECT_NEAR(f["planarity"]["absolute"].get<double>(), rc.planarity, 1e-9 * rc.diagonal);
+}
+
+// The Fig. 4 triviality test in the summaries: a projected start optimized a little stays a
+// trivial planar web (`hexweb run` warns on stderr), a closest-point start does not; the
+// sampled Fig. 5 web of `hexweb planar` is not trivial.
+TEST(Cli, ReportsTheFig4TrivialityTest) {
+  TempDir d;
+  const std::string saddle = (kModels / "surfaces" / "saddle.obj").string();
+  // A job may ask for the trivial web (init "project"); without an init block a planar job
+  // starts from closest points and ends non-trivial (io/README.md, Defaults).
+  for (const std::string init : {"project", "closest", ""}) {
+    std::string job = planarJob(saddle, 400);
+    if (!init.empty())
+      job.insert(job.find("\"lattice\""), "\"init\": { \"method\": \"" + init + "\" }, ");
+    write(d / "job.json", job);
+    const fs::path out = d / (init.empty() ? "default" : init);
+    const Result r =
+        runHexweb("run " + (d / "job.json").string() + " -o " + out.string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json t = json::parse(r.out)["triviality"];
+    ASSERT_TRUE(t.is_object()) << r.out;
+    EXPECT_EQ(readJson(out / "quality.json")["triviality"], t);
+    const bool projected = init == "project";
+    EXPECT_EQ(readText(out / "report.md").find("trivial planar web") != std::string::npos,
+              projected);
+    EXPECT_EQ(t["trivial"].get<bool>(), projected) << t.dump();
+    EXPECT_EQ(r.err.find("Warning: this is a trivial planar web") != std::string::npos, projected)
+        << r.err;
+    EXPECT_NE(r.err.find(projected ? "Fig. 4 triviality test: TRIVIAL"
+                                   : "Fig. 4 triviality test: not trivial"),
+              std::string::npos)
+        << r.err;
+  }
+  const Result p =
+      runHexweb("planar " + (kModels / "planar" / "fig05_normal_planes.json").string() + " -o " +
+                (d / "planar").string() + " --json --quiet");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const json t = json::parse(p.out)["quality"]["triviality"];
+  EXPECT_EQ(t["verdict"], "not trivial") << t.dump();
+  EXPECT_GT(t["quantile_spread"].get<double>(), 0.05);
+  EXPECT_EQ(readJson(d / "planar" / "quality.json")["triviality"], t);
 }

@@ -15,7 +15,7 @@ using ::testing::HasSubstr;
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-// The job of ARCHITECTURE.md "File contracts".
+// The job of docs/ARCHITECTURE.md "File contracts".
 const char* kFullJob = R"({
   "format": "hexweb-job/1", "name": "fig06-planar", "units": "m",
   "reference": { "surface": "surfaces/dome.step", "boundary": "surface-boundary" },
@@ -128,7 +128,11 @@ TEST_F(JobTest, EmptyBlocksEnableTermsWithDefaults) {
   EXPECT_EQ(job.proximity.mode, "web-to-reference");
   EXPECT_EQ(job.proximity.weight, 1.0);
   EXPECT_TRUE(job.boundary.enabled);
-  EXPECT_EQ(job.boundary.mode, "closest");
+  // A footprint lattice and a boundary curve: the curve on the web, the web reaching past it by
+  // the default margin, trimmed to it (io/README.md, Defaults).
+  EXPECT_EQ(job.boundary.mode, "on-web");
+  EXPECT_EQ(job.lattice.margin, 3.0);
+  EXPECT_TRUE(job.boundary.trim);
   EXPECT_EQ(job.reference.boundaryFile, (dir / "curves/edge.json").lexically_normal());
   ASSERT_TRUE(job.exportSpec.profiles.has_value());
   EXPECT_EQ(job.exportSpec.profiles->depth, 0.05);
@@ -271,16 +275,90 @@ TEST_F(JobTest, NewKeysOfNestedIterationOnWebBoundaryAndTrimParse) {
             0.0);
 }
 
-TEST_F(JobTest, OnWebBoundaryWithReferenceToWebNeedsNoMargin) {
+TEST_F(JobTest, OnWebBoundaryWithReferenceToWebTakesAGivenZeroMargin) {
   const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
       "reference": {"surface": "surfaces/dome.step", "boundary": "surface-boundary"},
-      "lattice": {"vertices": 500},
+      "lattice": {"vertices": 500, "margin": 0},
       "proximity": {"mode": "reference-to-web"},
       "boundary": {"mode": "on-web"}})"));
   EXPECT_EQ(job.proximity.mode, "reference-to-web");
   EXPECT_EQ(job.boundary.mode, "on-web");
   EXPECT_EQ(job.lattice.margin, 0.0);
-  EXPECT_FALSE(job.boundary.trim);
+  EXPECT_FALSE(job.boundary.trim);  // nothing reaches past the curve: nothing to cut
+  EXPECT_TRUE(job.chosenDefaults.empty());
+}
+
+// What a job leaves out is chosen from what it references (io/README.md, Defaults); each choice
+// is recorded with its reason, and a key the job gives is never overridden.
+TEST_F(JobTest, DefaultsFollowWhatTheJobReferences) {
+  const auto chosen = [](const JobSpec& j, const std::string& key) {
+    return std::any_of(j.chosenDefaults.begin(), j.chosenDefaults.end(),
+                       [&](const std::string& d) { return d.rfind(key + ": ", 0) == 0; });
+  };
+  // A surface with its own border as the boundary: the web reaches past the border, so the
+  // reference is to lie on the web.
+  const JobSpec roof = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step", "boundary": "surface-boundary"},
+      "lattice": {"vertices": 500}, "proximity": {}, "boundary": {},
+      "properties": [{"family": 1, "property": "planar"}, {"family": 2, "property": "planar"}]})"));
+  EXPECT_EQ(roof.boundary.mode, "on-web");
+  EXPECT_EQ(roof.lattice.margin, 3.0);
+  EXPECT_TRUE(roof.boundary.trim);
+  EXPECT_EQ(roof.proximity.mode, "reference-to-web");
+  EXPECT_EQ(roof.init.method, "closest");  // planar polylines: not the trivial projection
+  EXPECT_EQ(roof.solver.levels, 0);        // chosen from the lattice's vertex count
+  for (const char* key :
+       {"boundary.mode", "lattice.margin", "boundary.trim", "proximity.mode", "init.method"})
+    EXPECT_TRUE(chosen(roof, key)) << key;
+
+  // A boundary curve inside the surface: the web's vertices on the surface.
+  const JobSpec shell = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step", "boundary": "curves/edge.json"},
+      "lattice": {"vertices": 500}, "proximity": {}, "boundary": {},
+      "properties": [{"family": 1, "property": "geodesic"}]})"));
+  EXPECT_EQ(shell.proximity.mode, "web-to-reference");
+  EXPECT_EQ(shell.init.method, "project");  // no planar polyline: the projection covers best
+  EXPECT_FALSE(chosen(shell, "init.method"));
+
+  // A cylinder: its rims are the boundary polylines, held by tangent lines (Fig. 9).
+  const JobSpec tower = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step", "boundary": "surface-boundary"},
+      "lattice": {"domain": "cylinder", "size": [12, 6]}, "boundary": {}})"));
+  EXPECT_EQ(tower.boundary.mode, "tangent");
+  EXPECT_EQ(tower.lattice.margin, 0.0);
+  EXPECT_FALSE(tower.boundary.trim);
+  EXPECT_EQ(tower.init.method, "project");
+
+  // A fixed domain ends where it ends: its boundary polyline follows the curve.
+  const JobSpec hex = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"boundary": "curves/edge.json"},
+      "lattice": {"domain": "hexagon", "size": [6]}, "boundary": {}})"));
+  EXPECT_EQ(hex.boundary.mode, "closest");
+  EXPECT_FALSE(hex.boundary.trim);
+
+  // Given keys stay as given.
+  const JobSpec given = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"surface": "surfaces/dome.step", "boundary": "surface-boundary"},
+      "lattice": {"vertices": 500, "margin": 1.5}, "init": {"method": "project"},
+      "proximity": {"mode": "web-to-reference"}, "boundary": {"mode": "on-web", "trim": false},
+      "properties": [{"family": 1, "property": "planar"}], "solver": {"levels": 2}})"));
+  EXPECT_EQ(given.lattice.margin, 1.5);
+  EXPECT_EQ(given.init.method, "project");  // a trivial start, asked for
+  EXPECT_EQ(given.proximity.mode, "web-to-reference");
+  EXPECT_FALSE(given.boundary.trim);
+  EXPECT_EQ(given.solver.levels, 2);
+  EXPECT_TRUE(given.chosenDefaults.empty());
+}
+
+// Nested iteration levels from the vertex count: every coarser lattice has about a quarter of
+// the vertices, and a level is added while it keeps at least kMinCoarseVertices.
+TEST(JobDefaults, LevelsFollowTheVertexCount) {
+  EXPECT_EQ(levelsFor(100), 1);
+  EXPECT_EQ(levelsFor(4 * kMinCoarseVertices - 1), 1);
+  EXPECT_EQ(levelsFor(4 * kMinCoarseVertices), 2);
+  EXPECT_EQ(levelsFor(16 * kMinCoarseVertices), 3);
+  EXPECT_EQ(levelsFor(64 * kMinCoarseVertices), 4);
+  EXPECT_EQ(levelsFor(1 << 30), 8);  // solver.levels' upper bound
 }
 
 // Combinations that can hold on one polyline at once stay allowed: horizontal is planar, a

@@ -151,6 +151,34 @@ test('members are colored by their figures; the largest value gets the top legen
   await page.close();
 });
 
+test('the Fig. 4 layer shows Z and its projections onto the planes, as quality.json has them', async () => {
+  const quality = JSON.parse(fs.readFileSync(path.join(runs, 'fig06', 'quality.json'), 'utf8'));
+  const t = quality.triviality;
+  assert.ok(t, 'the Fig. 6 job has planes of three families');
+  const { page, errors } = await openReport(browser, fig06, 'triviality=1');
+  const scene = await page.evaluate(() => window.hexwebScene.triviality);
+  assert.equal(scene.shown, true);
+  assert.equal(scene.trivial, t.trivial);
+  assert.equal(scene.finite, t.finite);
+  assert.equal(scene.planes, t.planes);
+  assert.equal(scene.segments, t.planes, 'one ray or segment per plane');
+  assert.equal(scene.points, t.finite ? t.planes + 1 : 0, 'Z and its projections');
+  const text = await page.textContent('#triviality');
+  assert.match(text, t.trivial ? /TRIVIAL/ : /not trivial/);
+  if (t.trivial) assert.match(text, /trivial planar web/);
+  const yellow = rgbOf(t.finite ? '#c9a400' : '#f2b705');
+  const on = path.join(shots, 'fig06-triviality.png'), off = path.join(shots, 'fig06-no-triviality.png');
+  await page.screenshot({ path: on });
+  await page.uncheck('#showTriviality');
+  assert.equal((await page.evaluate(() => window.hexwebScene.triviality)).segments, 0);
+  await page.screenshot({ path: off });
+  const withLayer = countNear(decodePng(fs.readFileSync(on)), yellow, 30);
+  const without = countNear(decodePng(fs.readFileSync(off)), yellow, 30);
+  assert.ok(withLayer > without + 200, `layer pixels: ${withLayer} with, ${without} without`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a 13k-vertex report loads in under 2 s', async () => {
   // Best of five: the 2-core machine is shared with the build and other tests.
   const times = [];

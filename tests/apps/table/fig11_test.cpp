@@ -1,7 +1,8 @@
 // The paper's Fig. 11 reproduced (issue 3, "what it must show" 1): `hexweb table` on the bundled
 // manifest models/fig11.json runs every row's job; each row must have at least the paper's
 // vertex count, a figure at or below the paper's in every column the paper gives (relative), the
-// paper's weights, and figures equal to the row's own quality.json. About 10 s (label fig11).
+// paper's weights, figures equal to the row's own quality.json, and non-trivial planar rows
+// (Fig. 4). Every row runs twice, to its own stop and to the paper's figures: about 60 s.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -55,6 +56,16 @@ TEST(Fig11, EveryRowMeetsThePaperWithItsWeights) {
       ASSERT_EQ(ours["weights"][name].size(), 1u);
       EXPECT_DOUBLE_EQ(ours["weights"][name][0].get<double>(),
                        paper["weights"][name].get<double>());
+    }
+    // The planar rows are non-trivial planar webs (paper Sec. 2, Fig. 4): not a projected line
+    // web, which would meet the loose thresholds on any surface.
+    if (fig == "4, 6" || fig == "14") {
+      ASSERT_TRUE(row["triviality"].is_object());
+      EXPECT_FALSE(row["triviality"]["trivial"].get<bool>());
+      EXPECT_GE(row["triviality"]["quantile_spread"].get<double>(), 5e-3);
+      EXPECT_EQ(quality["triviality"]["trivial"], false);
+    } else {
+      EXPECT_TRUE(row["triviality"].is_null()) << "a geodesic row has no planes in two families";
     }
     EXPECT_TRUE(row["meets"].get<bool>()) << row["verdict"];
     EXPECT_GT(row["median_seconds"].get<double>(), 0.0);

@@ -161,7 +161,8 @@ TEST_F(Table, TwoRowsGiveATableWithOursAndPaperLines) {
   EXPECT_NE(md.find(" UTC"), std::string::npos);
   EXPECT_NE(md.find("cores"), std::string::npos);
   EXPECT_NE(md.find("--repeat 3"), std::string::npos) << "the command line";
-  EXPECT_NE(md.find("| Fig | | #V | T [s] | max κg | w | m_planar | w |"), std::string::npos);
+  EXPECT_NE(md.find("| Fig | | #V | T [s] | T paper [s] | max κg | w | m_planar | w |"),
+            std::string::npos);
 
   const json table = json::parse(slurp(out / "fig11.json"));
   ASSERT_EQ(table["rows"].size(), 2u);
@@ -174,16 +175,16 @@ TEST_F(Table, TwoRowsGiveATableWithOursAndPaperLines) {
     SCOPED_TRACE(rows[k].figure);
     const std::vector<std::string> ours = tableLine(md, rows[k].figure, "ours");
     const std::vector<std::string> paper = tableLine(md, rows[k].figure, "paper");
-    ASSERT_EQ(ours.size(), 19u) << md;
-    ASSERT_EQ(paper.size(), 19u) << md;
+    ASSERT_EQ(ours.size(), 21u) << md;
+    ASSERT_EQ(paper.size(), 21u) << md;
     const json q = json::parse(slurp(out / rows[k].folder / "quality.json"));
     EXPECT_EQ(ours[2], std::to_string(q["vertices"].get<int>()));
     const json& row = table["rows"][k];
     for (size_t c = 0; c < kFigures.size(); ++c) {
       const json& f = q["figures"][kFigures[c]];
-      EXPECT_EQ(ours[4 + 2 * c], f.is_null() ? "" : sig3(f["relative"].get<double>()))
+      EXPECT_EQ(ours[5 + 2 * c], f.is_null() ? "" : sig3(f["relative"].get<double>()))
           << kFigures[c];
-      EXPECT_EQ(ours[5 + 2 * c], rows[k].weights[c]) << kFigures[c];
+      EXPECT_EQ(ours[6 + 2 * c], rows[k].weights[c]) << kFigures[c];
       // fig11.json has the same numbers, unrounded.
       if (f.is_null())
         EXPECT_TRUE(row["ours"]["figures"][kFigures[c]].is_null()) << kFigures[c];
@@ -197,20 +198,27 @@ TEST_F(Table, TwoRowsGiveATableWithOursAndPaperLines) {
     std::sort(t.begin(), t.end());
     EXPECT_EQ(row["median_seconds"].get<double>(), t[1]);
     EXPECT_EQ(ours[3], sig3(t[1]));
-    EXPECT_FALSE(ours[18].empty()) << "speed-up";
+    EXPECT_FALSE(ours[20].empty()) << "speed-up";
+    // The same job stopped at the paper's figures: three runs too, the median shown.
+    std::vector<double> tp = row["run_seconds_to_paper"].get<std::vector<double>>();
+    ASSERT_EQ(tp.size(), 3u);
+    std::sort(tp.begin(), tp.end());
+    EXPECT_EQ(row["median_seconds_to_paper"].get<double>(), tp[1]);
+    EXPECT_EQ(ours[4].substr(0, ours[4].find(' ')), sig3(tp[1]));
   }
   // The paper's lines.
   const std::vector<std::string> p1 = tableLine(md, "1", "paper");
   EXPECT_EQ(p1[2], "200");
   EXPECT_EQ(p1[3], "30");
-  EXPECT_EQ(p1[6], "0.009");
-  EXPECT_EQ(p1[7], "9");
+  EXPECT_EQ(p1[7], "0.009");
+  EXPECT_EQ(p1[8], "9");
   EXPECT_EQ(p1[4], "");
+  EXPECT_EQ(p1[5], "");
   const std::vector<std::string> p2 = tableLine(md, "2, 3", "paper");
-  EXPECT_EQ(p2[4], "1e-09");
-  EXPECT_EQ(p2[5], "6e-06");
-  EXPECT_EQ(p2[14], "0.0001");
-  EXPECT_EQ(p2[15], "");
+  EXPECT_EQ(p2[5], "1e-09");
+  EXPECT_EQ(p2[6], "6e-06");
+  EXPECT_EQ(p2[15], "0.0001");
+  EXPECT_EQ(p2[16], "");
   // Verdicts.
   EXPECT_NE(verdictLine(md, "1").find("meets the paper in every column"), std::string::npos) << md;
   const std::string v2 = verdictLine(md, "2, 3");

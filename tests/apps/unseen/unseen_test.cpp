@@ -114,10 +114,11 @@ Web readWeb(const fs::path& p) {
   return w;
 }
 
-// Maximum geodesic curvature per family (ARCHITECTURE.md definitions) over the vertices whose six
-// ring neighbours all exist. Ring order e1..e6 = steps (0,1),(1,0),(1,-1),(0,-1),(-1,0),(-1,1);
-// family r runs along e_r and e_{r+3}; θ₊ = ω_r + ω_{r+1} + ω_{r+2} with ω_k the angle between
-// e_k and e_{k+1}, θ₋ the other three; κg = |θ₊ − θ₋| / (|e_r| + |e_{r+3}|).
+// Maximum geodesic curvature per family (docs/ARCHITECTURE.md definitions) over the vertices
+// whose six ring neighbours all exist. Ring order e1..e6 = steps
+// (0,1),(1,0),(1,-1),(0,-1),(-1,0),(-1,1); family r runs along e_r and e_{r+3};
+// θ₊ = ω_r + ω_{r+1} + ω_{r+2} with ω_k the angle between e_k and e_{k+1}, θ₋ the other three;
+// κg = |θ₊ − θ₋| / (|e_r| + |e_{r+3}|).
 std::array<double, 3> maxKappaG(const Web& w) {
   static const int step[6][2] = {{0, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, 0}, {-1, 1}};
   std::array<double, 3> worst{0, 0, 0};

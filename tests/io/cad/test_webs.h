@@ -26,7 +26,7 @@ inline lattice::Web heightFieldWeb(int n, double edge = 0.1, bool family2Geodesi
     w.V.row(v) << x, y, f(x, y);
   }
   w.resetInfo();
-  // Plan direction of each family (ARCHITECTURE.md lattice conventions).
+  // Plan direction of each family (docs/ARCHITECTURE.md lattice conventions).
   const double dir[3][2] = {{0.5, s3}, {1.0, 0.0}, {0.5, -s3}};
   for (int r = 1; r <= 3; ++r) {
     const auto& polys = w.lattice.polylines(r);

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "tests/kernel/planar/trivial_webs.h"
+
 using namespace hexweb;
 
 namespace {
@@ -155,4 +157,23 @@ TEST(Quality, BoundaryCurvesUseTheirOwnRims) {
   // On the web surface instead: the cylinder ends at its rims, so the same distances.
   req.boundaryOnWeb = true;
   EXPECT_NEAR(*analysis::measureQuality(web, req).boundary.overall, 0.2, 1e-9);
+}
+
+// The Fig. 4 triviality test is part of the quality report where it applies, with the
+// request's tolerance (kernel/planar/triviality.h; more cases in tests/kernel/planar).
+TEST(Quality, TrivialityReportedWhereItApplies) {
+  lattice::Web web = planar::testing::parallelProjection(Eigen::Vector3d(0.2, -0.3, 1.0));
+  planar::testing::perturbPlanes(web, 2e-3, 5);
+  const auto q = analysis::measureQuality(web, {});
+  ASSERT_TRUE(q.triviality.has_value());
+  EXPECT_TRUE(q.triviality->trivial) << q.triviality->maxSpread;
+  EXPECT_EQ(q.triviality->tolerance, planar::TrivialityOptions{}.tolerance);
+  analysis::QualityRequest strict;
+  strict.triviality.tolerance = 1e-4;
+  const auto s = analysis::measureQuality(web, strict);
+  ASSERT_TRUE(s.triviality.has_value());
+  EXPECT_FALSE(s.triviality->trivial);
+  EXPECT_EQ(s.triviality->maxSpread, q.triviality->maxSpread);
+  // The flat square web (straight polylines, no properties) has no planes to test.
+  EXPECT_FALSE(analysis::measureQuality(squareWeb(), {}).triviality.has_value());
 }

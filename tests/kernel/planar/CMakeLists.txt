@@ -1,1 +1,1 @@
-hexweb_add_test(test_planar SOURCES planar_test.cpp LIBS hexweb_planar)
+hexweb_add_test(test_planar SOURCES planar_test.cpp triviality_test.cpp LIBS hexweb_planar)

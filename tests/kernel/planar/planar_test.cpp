@@ -245,7 +245,9 @@ TEST(SampleWeb, PencilsOfPlanesGiveTheDiscreteWebOfFig3) {
 }
 
 // Fig. 4: a web of lines (u, v, u+v = const in the plane z = 0, under a projective map)
-// projected from a centre Z onto a sphere is trivial; the B-spline web of Fig. 5 is not.
+// projected from a centre Z onto a sphere is trivial; the B-spline web of Fig. 5 is not. The
+// first carries no properties (all its planar polylines count), the second its exact planes.
+// More cases in triviality_test.cpp.
 TEST(Triviality, ProjectedLineWebIsTrivialAndFig5IsNot) {
   const Eigen::Vector3d Z(0.3, 0.2, 3.0), centre(0, 0, -2);
   const double R = 3.5;
@@ -266,17 +268,19 @@ TEST(Triviality, ProjectedLineWebIsTrivialAndFig5IsNot) {
     web.V.row(v) = (Z + s * d).transpose();
   }
   web.resetInfo();
-  const TrivialityReport T = trivialityTest(web);
-  EXPECT_TRUE(T.trivial) << T.relativeSpread;
-  EXPECT_LT((T.Z - Z).norm(), 1e-6);
-  EXPECT_EQ(T.rank, 3);
+  const auto T = trivialityTest(web);
+  ASSERT_TRUE(T.has_value());
+  EXPECT_TRUE(T->trivial) << T->maxSpread;
+  EXPECT_TRUE(T->finite);
+  EXPECT_LT((T->Z - Z).norm(), 1e-6);
 
   const PlanarWebSurface W = fig5Web();
   const lattice::Web sample = sampleWeb(PlaneWeb::fromSurface(W), W.fullDomain(), 0.05);
-  const TrivialityReport N = trivialityTest(sample);
-  EXPECT_FALSE(N.trivial);
-  EXPECT_GT(N.relativeSpread, 1e-3);
-  EXPECT_EQ(N.projections.size(), static_cast<size_t>(N.planes));
+  const auto N = trivialityTest(sample);
+  ASSERT_TRUE(N.has_value());
+  EXPECT_FALSE(N->trivial);
+  EXPECT_GT(N->maxSpread, 1e-2);
+  EXPECT_EQ(N->planeFigures.size(), static_cast<size_t>(N->planes));
 }
 
 // Issue 4, item 4: degenerate input gets a clear error.
