@@ -12,7 +12,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/hexweb-bench-untuned.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 reps=${BENCH_REPS:-5}
 # A curve nobody tuned for: a rim 26 m across, going up and down 2.5 m twice around.
-python3 - "$work/rim.json" <<'PY'
+python3 - "$work/curve-rim.json" <<'PY'
 import json, math, sys
 pts = [[13 * math.cos(t), 13 * math.sin(t), 2.5 * math.sin(2 * t)]
        for t in (2 * math.pi * k / 400 for k in range(400))]
@@ -31,7 +31,7 @@ job() {  # job NAME CURVE
 JOB
 }
 job fig07-curve "$src/models/surfaces/fig07_boundary.json"
-job rim "$work/rim.json"
+job rim "$work/curve-rim.json"
 echo "machine: $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), load $(cut -d' ' -f1 /proc/loadavg)"
 printf '%-12s %6s %10s %10s %11s %10s %10s %6s\n' job '#V' 'wall [s]' 'solve [s]' 'max kappa_g' 'fair II' 'm_bdry' iters
 for name in fig07-curve rim; do
