@@ -18,6 +18,13 @@ include(HexwebDependencies)
 add_subdirectory(kernel)
 add_subdirectory(io)
 add_subdirectory(apps)
+
+# The bundled models (jobs, planar webs, sweeps, surfaces) for the examples of README.md.
+install(DIRECTORY models/ DESTINATION share/hexweb/models PATTERN "*.py" EXCLUDE)
+install(FILES README.md DESTINATION share/doc/hexweb)
+install(CODE "message(STATUS \"hexweb installed: \${CMAKE_INSTALL_PREFIX}/bin/hexweb and \
+bin/hexweb-render (assets in share/hexweb/render), FreeCAD macro in share/hexweb/freecad \
+(copy both files into FreeCAD's macro folder), examples in share/hexweb/models\")")
 if(HEXWEB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

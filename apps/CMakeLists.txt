@@ -11,3 +11,7 @@ if(HEXWEB_BUILD_BENCHMARKS)
   target_compile_definitions(hexweb-bench PRIVATE HEXWEB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(hexweb-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()
+
+# The FreeCAD macro (copy HexWeb.FCMacro and hexweb_freecad.py into FreeCAD's macro folder).
+install(FILES freecad/HexWeb.FCMacro freecad/hexweb_freecad.py freecad/README.md
+        DESTINATION share/hexweb/freecad)

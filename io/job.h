@@ -19,6 +19,14 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Valid input that the solve cannot satisfy (deformation constraints violated, a web that
+// collapses to non-finite positions): the message says what failed and what to change. Exit
+// code 3 in apps (io/README.md, "Exit codes").
+class SolveError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct ReferenceSpec {
   std::filesystem::path surface;  // empty: no surface (a boundary-only job, paper Example 5)
   // "surface-boundary", a curve file path (resolved against the job file), or empty.

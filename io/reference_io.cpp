@@ -9,10 +9,12 @@
 #include <GCPnts_QuasiUniformDeflection.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Interface_Static.hxx>
+#include <OSD.hxx>
 #include <Poly_Triangulation.hxx>
 #include <RWStl.hxx>
 #include <STEPControl_Reader.hxx>
 #include <ShapeAnalysis_FreeBounds.hxx>
+#include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -76,12 +78,26 @@ double diagonalOf(const TopoDS_Shape& shape) {
   return std::sqrt(box.SquareExtent());
 }
 
+// OCCT's translators dereference what a damaged file leaves null (a B-spline surface whose
+// control point is missing or of the wrong type): OSD::SetSignal turns the access violation
+// into an OSD_SIGSEGV exception (a Standard_Failure) thrown at the nearest OCC_CATCH_SIGNALS,
+// which the caller reports as a bad file instead of a crash. Floating-point traps stay off.
+void catchSignalsInOcct() {
+  static const bool installed = [] {
+    OSD::SetSignal(Standard_False);
+    return true;
+  }();
+  (void)installed;
+}
+
 // Reads any STEP/IGES/BREP shape in metres.
 TopoDS_Shape readCad(const fs::path& file) {
   requireFile(file);
   const std::string ext = extensionOf(file);
   TopoDS_Shape shape;
+  catchSignalsInOcct();
   try {
+    OCC_CATCH_SIGNALS
     if (ext == ".step" || ext == ".stp") {
       STEPControl_Reader reader;  // its constructor registers the parameters set next
       Interface_Static::SetCVal("xstep.cascade.unit", "M");  // results in metres
@@ -196,6 +212,31 @@ reference::Surface readObj(const fs::path& file) {
 // ---- STL (ASCII or binary) through OCCT.
 reference::Surface readStl(const fs::path& file) {
   requireFile(file);
+  // OCCT's binary reader trusts the triangle count in the header and keeps reading (and
+  // allocating) past a wrong one: check it against the file size first. A file that is not
+  // 84 + 50 n bytes must be ASCII ("solid" and printable text).
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::string head(512, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec) fail(file, "cannot read its size");
+    uint32_t count = 0;
+    if (head.size() >= 84) std::memcpy(&count, head.data() + 80, 4);  // little endian (x86)
+    const bool binary = head.size() >= 84 && size == 84 + 50 * static_cast<uint64_t>(count);
+    const bool ascii =
+        head.rfind("solid", 0) == 0 && std::all_of(head.begin(), head.end(), [](unsigned char c) {
+          return c == '\n' || c == '\r' || c == '\t' || (c >= 32 && c < 127);
+        });
+    if (!binary && !ascii)
+      fail(file, "not a valid STL file: as binary STL its header counts " + std::to_string(count) +
+                     " triangles, which need 84 + 50 x " + std::to_string(count) + " = " +
+                     std::to_string(84 + 50 * static_cast<uint64_t>(count)) +
+                     " bytes, but it has " + std::to_string(size) +
+                     "; and it is not ASCII STL (\"solid\" and text)");
+  }
   Handle(Poly_Triangulation) tri;
   try {
     tri = RWStl::ReadFile(file.string().c_str());
@@ -540,7 +581,10 @@ TopoDS_Shape readShape(const std::filesystem::path& file) {
     fail(file, "unknown CAD extension '" + ext + "' (expected .step, .stp, .iges, .igs, .brep)");
   TopoDS_Shape shape = readCad(file);
   TopExp_Explorer faces(shape, TopAbs_FACE);
-  if (!faces.More()) fail(file, "the shape has no faces");
+  if (!faces.More())
+    fail(file,
+         "the shape has no faces (OpenCASCADE translated no surface from it: an empty, "
+         "incomplete or damaged file)");
   return shape;
 }
 

@@ -82,7 +82,7 @@ const char* figureLabel(const std::string& name) {
 
 std::string qualityToJson(const analysis::QualityReport& q, const analysis::QualityReport* initial,
                           const solve::Summary* summary, const analysis::DofCount* dof,
-                          const std::string& jobName) {
+                          const std::string& jobName, const analysis::QualityReport* untrimmed) {
   json j;
   j["format"] = "hexweb-quality/1";
   j["job"] = jobName;
@@ -94,6 +94,15 @@ std::string qualityToJson(const analysis::QualityReport& q, const analysis::Qual
       "lengths divided by bbox_diagonal, curvatures multiplied by it (web scaled to diagonal 1)";
   j["figures"] = figuresJson(q);
   j["triviality"] = trivialityJson(q.triviality);
+  if (untrimmed) {
+    j["trimmed"] = true;
+    j["untrimmed"] = {{"file", "web-untrimmed.json"},
+                      {"vertices", untrimmed->numVertices},
+                      {"triangles", untrimmed->numTriangles},
+                      {"bbox_diagonal", untrimmed->bboxDiagonal},
+                      {"figures", figuresJson(*untrimmed)},
+                      {"triviality", trivialityJson(untrimmed->triviality)}};
+  }
   if (initial) {
     j["initial_figures"] = figuresJson(*initial);
     j["initial_triviality"] = trivialityJson(initial->triviality);
@@ -216,12 +225,18 @@ std::string dofText(const analysis::DofCount& dof) {
 
 std::string reportMarkdown(const analysis::QualityReport& q, const analysis::QualityReport* initial,
                            const solve::Summary* summary, const analysis::DofCount* dof,
-                           const std::string& jobName, const std::string& jobFile) {
+                           const std::string& jobName, const std::string& jobFile,
+                           const analysis::QualityReport* untrimmed) {
   std::ostringstream o;
   o << "# hexweb run: " << jobName << "\n\n";
   o << "Job file `" << jobFile << "`; " << q.numVertices << " vertices, " << q.numTriangles
     << " triangles, bounding-box diagonal " << num(q.bboxDiagonal) << ", mean edge "
     << num(q.meanEdge) << ".\n\n";
+  if (untrimmed)
+    o << "Trimmed to the boundary curve (the result: web.json, the export): the optimized web "
+         "reached past the curve with "
+      << untrimmed->numVertices << " vertices (web-untrimmed.json, section \"Before trimming\"). "
+      << "The column \"relative before\" is the start of the optimized web.\n\n";
   o << "## Quality (paper Fig. 11 columns)\n\n";
   o << "Relative figures: the web scaled to bounding-box diagonal 1.\n\n";
   o << "| figure | relative | absolute | L1 | L2 | L3 |";
@@ -238,6 +253,19 @@ std::string reportMarkdown(const analysis::QualityReport& q, const analysis::Qua
     o << " |\n";
   }
   o << trivialityMarkdown(q.triviality, initial ? &initial->triviality : nullptr);
+  if (untrimmed) {
+    o << "\n## Before trimming\n\nThe optimized web reaching past the curve (web-untrimmed.json), "
+      << untrimmed->numVertices << " vertices, bounding-box diagonal "
+      << num(untrimmed->bboxDiagonal) << "; m_bdry here is the curve to this web.\n\n";
+    o << "| figure | relative | absolute | L1 | L2 | L3 |\n|---|---|---|---|---|---|\n";
+    for (const analysis::Figure* f : untrimmed->figures()) {
+      if (!f->applies()) continue;
+      o << "| " << figureLabel(f->name) << " | " << cell(*f, true) << " | " << cell(*f, false);
+      for (int r = 0; r < 3; ++r)
+        o << " | " << (f->family[r] ? num(*f->family[r] * f->scale) : "–");
+      o << " |\n";
+    }
+  }
   if (summary) {
     o << "\n## Solver\n\n";
     o << "Levenberg-Marquardt: " << solve::toString(summary->termination) << " ("

@@ -12,13 +12,17 @@
 
 namespace hexweb::io {
 
-// Optional parts may be null.
+// Optional parts may be null. `untrimmed`: q is of the web trimmed to the boundary curve (the
+// result) and this is of the optimized web reaching past it (quality.json's "untrimmed",
+// report.md's section "Before trimming"); `initial` is the start of the optimized web.
 std::string qualityToJson(const analysis::QualityReport& q, const analysis::QualityReport* initial,
                           const solve::Summary* summary, const analysis::DofCount* dof,
-                          const std::string& jobName);
+                          const std::string& jobName,
+                          const analysis::QualityReport* untrimmed = nullptr);
 std::string reportMarkdown(const analysis::QualityReport& q, const analysis::QualityReport* initial,
                            const solve::Summary* summary, const analysis::DofCount* dof,
-                           const std::string& jobName, const std::string& jobFile);
+                           const std::string& jobName, const std::string& jobFile,
+                           const analysis::QualityReport* untrimmed = nullptr);
 std::string dofText(const analysis::DofCount& dof);
 // The "triviality" object of quality.json (null when the test does not apply); the same object
 // in every report (`hexweb run`, `check`, `planar`, `deform`).

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "io/report.h"
 #include "io/viewer/viewer_assets.h"
@@ -136,7 +137,7 @@ std::array<std::vector<PolylineFigures>, 3> polylineFigures(
 
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
                        const reference::Surface* surface, const reference::BoundaryCurve* boundary,
-                       const std::string& title) {
+                       const std::string& title, const lattice::Web* untrimmed) {
   const lattice::Lattice& L = web.lattice;
   const Eigen::MatrixX3d& V = web.V;
   const int nv = L.numVertices();
@@ -296,6 +297,33 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
     d["surface"] = {{"vertices", pointsJson(sp, origin, step)}, {"triangles", tri}};
   } else {
     d["surface"] = nullptr;
+  }
+  if (untrimmed) {
+    // The margin: edges of the untrimmed web's triangles that are no edge of the trimmed web,
+    // matched by lattice coordinates (trimToCurve keeps them).
+    const lattice::Lattice& U = untrimmed->lattice;
+    std::set<std::array<int, 4>> kept;
+    auto key = [](const lattice::IJ& a, const lattice::IJ& b) {
+      return std::make_pair(a.i, a.j) < std::make_pair(b.i, b.j)
+                 ? std::array<int, 4>{a.i, a.j, b.i, b.j}
+                 : std::array<int, 4>{b.i, b.j, a.i, a.j};
+    };
+    for (const auto& t : L.triangles())
+      for (int c = 0; c < 3; ++c) kept.insert(key(L.ij(t[c]), L.ij(t[(c + 1) % 3])));
+    std::set<std::array<int, 4>> seen;
+    std::vector<Eigen::Vector3d> ends;
+    for (const auto& t : U.triangles())
+      for (int c = 0; c < 3; ++c) {
+        const int a = t[c], b = t[(c + 1) % 3];
+        const auto k = key(U.ij(a), U.ij(b));
+        if (kept.count(k) || !seen.insert(k).second) continue;
+        ends.push_back(untrimmed->V.row(a).transpose());
+        ends.push_back(untrimmed->V.row(b).transpose());
+      }
+    d["margin"] = {{"segments", pointsJson(ends, origin, step)},
+                   {"vertices", untrimmed->lattice.numVertices()}};
+  } else {
+    d["margin"] = nullptr;
   }
   if (boundary)
     d["boundary"] = {{"points", pointsJson(boundary->points(), origin, step)},

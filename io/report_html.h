@@ -37,8 +37,11 @@ std::array<std::vector<PolylineFigures>, 3> polylineFigures(
 const std::vector<std::array<double, 3>>& heatStops();
 
 // The page. `surface` and `boundary` may be null; `q` is the run's quality (measureQuality).
+// `untrimmed` (may be null): `web` is trimmed to the boundary curve and this is the optimized
+// web it was cut from (same lattice coordinates); its edges that `web` does not have, the margin
+// past the curve, are a layer of their own, off at first.
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
                        const reference::Surface* surface, const reference::BoundaryCurve* boundary,
-                       const std::string& title);
+                       const std::string& title, const lattice::Web* untrimmed = nullptr);
 
 }  // namespace hexweb::io

@@ -186,7 +186,8 @@ def _member_name(pl):
 
 
 def import_result(doc, out_dir, label="HexWeb", bspline=False):
-    """Imports web.json (members), web.step (ribs, nodes) and quality.json of `out_dir` into a
+    """Imports web.json (members: the result, trimmed to the boundary curve when the job trims;
+    web-untrimmed.json is not imported), web.step (ribs, nodes) and quality.json of `out_dir` into a
     new group of `doc`; returns the group."""
     with open(os.path.join(out_dir, "web.json")) as f:
         web = json.load(f)

@@ -43,19 +43,26 @@ int cmdRun(const std::string& jobFile, const std::string& outDir, const CommonFl
   };
   const RunResult r = runJob(lj, progress);
   writeRunOutputs(lj, r, outDir);
+  // The result: the trimmed web when the job trims (web.json), as in quality.json.
+  const analysis::QualityReport& q = r.trimmed ? r.trimmedQuality : r.quality;
   if (!flags.quiet) {
-    std::fprintf(stderr, "hexweb: %s after %d iterations in %.3f s; %d vertices\n",
+    std::fprintf(stderr, "hexweb: %s after %d iterations in %.3f s; %d vertices",
                  solve::toString(r.summary.termination), r.summary.iterations, r.summary.timeTotal,
-                 r.quality.numVertices);
-    printFigures(r.quality);
-    std::fprintf(stderr, "  %s\n", io::trivialityLine(r.quality.triviality).c_str());
+                 q.numVertices);
+    if (r.trimmed)
+      std::fprintf(stderr, " trimmed to the curve (%d before trimming: web-untrimmed.json)",
+                   r.quality.numVertices);
+    std::fprintf(stderr, "\n");
+    printFigures(q);
+    std::fprintf(stderr, "  %s\n", io::trivialityLine(q.triviality).c_str());
     // A trivial planar web exists on every surface (paper Sec. 2): say so, not just in a figure.
-    if (r.quality.triviality && r.quality.triviality->trivial)
-      std::fprintf(stderr, "hexweb: %s\n", io::trivialityWarning(*r.quality.triviality).c_str());
+    if (q.triviality && q.triviality->trivial)
+      std::fprintf(stderr, "hexweb: %s\n", io::trivialityWarning(*q.triviality).c_str());
     std::fprintf(stderr, "hexweb: wrote %s\n", outDir.c_str());
   }
   if (flags.json)
-    std::cout << io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof, lj.job.name);
+    std::cout << io::qualityToJson(q, &r.initialQuality, &r.summary, &r.dof, lj.job.name,
+                                   r.trimmed ? &r.quality : nullptr);
   return 0;
 }
 
@@ -63,7 +70,14 @@ int cmdCheck(const std::string& webFile, const std::string& jobFile, const Commo
   const LoadedJob lj = loadJob(jobFile);
   lattice::Web web = io::readWeb(webFile);
   assignProperties(lj.job, web);
-  const analysis::QualityReport q = analysis::measureQuality(web, qualityRequest(lj));
+  // A trimming job's result (web.json, inside the curve) is measured as `run` measured it: the
+  // curve to its rim, not the curve on it; the untrimmed web (web-untrimmed.json) as the solve.
+  const bool trimmed = isTrimmedResult(lj, web);
+  if (trimmed && !flags.quiet)
+    std::fprintf(stderr, "hexweb: %s lies inside the boundary curve: measured as the trimmed web\n",
+                 webFile.c_str());
+  const analysis::QualityReport q =
+      analysis::measureQuality(web, trimmed ? trimmedQualityRequest(lj) : qualityRequest(lj));
   const analysis::DofCount d = dofOf(lj.job, web.lattice);
   if (flags.json) {
     std::cout << io::qualityToJson(q, nullptr, nullptr, &d, lj.job.name);

@@ -143,6 +143,9 @@ int main(int argc, char** argv) {
   } catch (const hexweb::io::InputError& e) {
     std::cerr << "hexweb: " << e.what() << "\n";
     return 2;
+  } catch (const hexweb::io::SolveError& e) {
+    std::cerr << "hexweb: could not solve: " << e.what() << "\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "hexweb: internal error: " << e.what() << "\n";
     return 1;

@@ -231,8 +231,15 @@ int runDeformCommand(const fs::path& file, const fs::path& outDir, bool quiet, b
     }
     if (json) std::cout << summary.dump(1) << "\n";
     if (!S.success) {
-      std::cerr << "hexweb deform: the solve failed: " << S.message << "\n";
-      return 1;
+      // Valid input the solve cannot satisfy (exit 3): the files are written, marked
+      // "success": false in summary.json, so that what failed can be looked at.
+      std::cerr << "hexweb deform: could not solve: " << S.message
+                << (S.constraintsSatisfied
+                        ? ""
+                        : "; the Cor. 4 support-box constraints cannot all be met: lower "
+                          "epsilon, move the targets less far or give them lower weights")
+                << "\n";
+      return 3;
     }
     return 0;
   });

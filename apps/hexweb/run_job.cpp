@@ -259,7 +259,14 @@ lattice::Web initialWeb(const LoadedJob& lj) {
         fp = lattice::footprintLattice(outlineIn(lj, frame), job.lattice.vertices, job.lattice.edge,
                                        job.lattice.margin);
       } catch (const std::invalid_argument& e) {
-        inputError(job, "lattice", e.what());
+        // A reference of cylinder topology (two rims) has no footprint: say what to use.
+        const bool tube = lj.surface && !lj.boundary && lj.surface->boundaryLoops().size() == 2;
+        inputError(job, "lattice",
+                   std::string(e.what()) +
+                       (tube ? "; " + job.reference.surface.filename().string() +
+                                   " has two boundary loops (a tube): a tube-shaped reference "
+                                   "needs \"domain\": \"cylinder\""
+                             : ""));
       }
       web.lattice = fp.lattice;
       web.V.resize(fp.lattice.numVertices(), 3);
@@ -613,7 +620,11 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
     summary.termination = solve::Termination::Converged;
     summary.message = stall.message();
   }
-  if (!summary.usable()) throw std::runtime_error("solver failed: " + summary.message);
+  if (!summary.usable())
+    throw io::SolveError(jobName(job) + ": the solve failed (" + summary.message +
+                         "); the web may be collapsing: check that the weights balance (the "
+                         "paper's Fig. 11 weights are a start) and that the lattice fits the "
+                         "reference");
   web.V = problem.positions();
   if (final) {
     const double* x = problem.x().data();
@@ -657,7 +668,9 @@ RunResult runJob(const LoadedJob& lj,
   std::vector<Eigen::MatrixX3d> starts{res.initial.V};
   for (size_t k = 1; k < chain.size(); ++k)
     starts.push_back(lattice::restrictPositions(chain[k - 1], starts.back(), chain[k]));
-  const auto tSolve = Clock::now();
+  // solver.time_limit_s covers the whole run: the initial web (closest points of every lattice
+  // point, the lattice search) counts too.
+  const auto tSolve = t0;
   Eigen::MatrixX3d carried;
   std::string coarseNote;
   for (int k = static_cast<int>(chain.size()) - 1; k >= 1; --k) {
@@ -687,12 +700,27 @@ RunResult runJob(const LoadedJob& lj,
   if (job.boundary.enabled && job.boundary.trim && lj.boundary) {
     res.trimmed = true;
     res.trimmedWeb = trimToCurve(job, res.web, *lj.boundary);
-    analysis::QualityRequest tq = qreq;
-    tq.boundaryOnWeb = false;
-    tq.proximityReferenceToWeb = false;
-    res.trimmedQuality = analysis::measureQuality(res.trimmedWeb, tq);
+    res.trimmedQuality = analysis::measureQuality(res.trimmedWeb, trimmedQualityRequest(lj));
   }
   return res;
+}
+
+analysis::QualityRequest trimmedQualityRequest(const LoadedJob& lj) {
+  analysis::QualityRequest q = qualityRequest(lj);
+  q.boundaryOnWeb = false;
+  q.proximityReferenceToWeb = false;
+  return q;
+}
+
+bool isTrimmedResult(const LoadedJob& lj, const lattice::Web& web) {
+  const io::JobSpec& job = lj.job;
+  if (!(job.boundary.enabled && job.boundary.trim && lj.boundary)) return false;
+  const lattice::PlaneFrame frame = lattice::fitFrame(lj.boundary->points());
+  std::vector<std::vector<Eigen::Vector2d>> outline(1);
+  for (const auto& p : lj.boundary->points()) outline[0].push_back(frame.toPlane(p));
+  for (int v = 0; v < web.V.rows(); ++v)
+    if (!lattice::insideOutline(outline, frame.toPlane(web.V.row(v).transpose()))) return false;
+  return true;
 }
 
 lattice::Web trimToCurve(const io::JobSpec& job, const lattice::Web& web,
@@ -725,26 +753,31 @@ lattice::Web trimToCurve(const io::JobSpec& job, const lattice::Web& web,
 
 void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesystem::path& dir) {
   io::OutputDir out(dir);
+  // The result: the web trimmed to the curve when the job trims (the part past the curve is not
+  // part of the design), else the optimized web. The untrimmed one is kept beside it.
+  const lattice::Web& web = r.trimmed ? r.trimmedWeb : r.web;
+  const analysis::QualityReport& q = r.trimmed ? r.trimmedQuality : r.quality;
+  const analysis::QualityReport* untrimmed = r.trimmed ? &r.quality : nullptr;
   if (lj.job.exportSpec.present) {
     // Fabrication data (web.step, web.igs, layout, cut list, nodes) from the job's export block.
     const io::cad::ExportOptions options = io::cad::parseExportOptions(
         nlohmann::json::parse(lj.job.exportSpec.block), lj.job.file.string());
-    io::cad::addExportFiles(r.web, options, out);
+    io::cad::addExportFiles(web, options, out);
   }
-  out.add("web.json", io::webToJson(r.web));
-  if (r.trimmed) {
-    out.add("web-trimmed.json", io::webToJson(r.trimmedWeb));
-    out.add("web-trimmed.obj", io::webToObj(r.trimmedWeb));
-    out.add("quality-trimmed.json", io::qualityToJson(r.trimmedQuality, nullptr, nullptr, nullptr,
-                                                      lj.job.name + " (trimmed)"));
-  }
-  out.add("web.obj", io::webToObj(r.web));
+  out.add("web.json", io::webToJson(web));
+  out.add("web.obj", io::webToObj(web));
   out.add("quality.json",
-          io::qualityToJson(r.quality, &r.initialQuality, &r.summary, &r.dof, lj.job.name));
-  out.add("report.html",
-          io::reportHtml(r.web, r.quality, lj.surface.get(), lj.boundary.get(), lj.job.name));
-  out.add("report.md", io::reportMarkdown(r.quality, &r.initialQuality, &r.summary, &r.dof,
-                                          lj.job.name, lj.job.file.filename().string()));
+          io::qualityToJson(q, &r.initialQuality, &r.summary, &r.dof, lj.job.name, untrimmed));
+  if (r.trimmed) {
+    out.add("web-untrimmed.json", io::webToJson(r.web));
+    out.add("web-untrimmed.obj", io::webToObj(r.web));
+    out.add("quality-untrimmed.json", io::qualityToJson(r.quality, &r.initialQuality, &r.summary,
+                                                        &r.dof, lj.job.name + " (untrimmed)"));
+  }
+  out.add("report.html", io::reportHtml(web, q, lj.surface.get(), lj.boundary.get(), lj.job.name,
+                                        r.trimmed ? &r.web : nullptr));
+  out.add("report.md", io::reportMarkdown(q, &r.initialQuality, &r.summary, &r.dof, lj.job.name,
+                                          lj.job.file.filename().string(), untrimmed));
   out.commit();
 }
 

@@ -57,11 +57,20 @@ analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L);
 // triangles; properties re-assigned from the job, fits dropped. Throws io::InputError if none.
 lattice::Web trimToCurve(const io::JobSpec& job, const lattice::Web& web,
                          const reference::BoundaryCurve& curve);
+// The request a trimmed web is measured with: its vertices to the reference, the curve to its
+// rim (not the curve on the web, nor the reference on the web: the web ends at the curve).
+analysis::QualityRequest trimmedQualityRequest(const LoadedJob& job);
+// True when the job trims (boundary.trim) and every vertex of `web` lies inside the curve seen
+// in its best-fit plane: a trimmed result (web.json of a trimming job), not the web reaching
+// past the curve (web-untrimmed.json). `hexweb check` measures such a web as runJob does.
+bool isTrimmedResult(const LoadedJob& job, const lattice::Web& web);
 // Optimizes. `progress` receives each iteration (may be empty).
 RunResult runJob(const LoadedJob& job,
                  const std::function<void(const solve::IterationInfo&,
                                           const std::vector<std::string>& names)>& progress);
-// web.json, web.obj, quality.json, report.md into dir, all or nothing.
+// web.json, web.obj, quality.json, report.md, report.html (and the export block's files) into
+// dir, all or nothing. When the job trims, these are of the trimmed web and web-untrimmed.json,
+// web-untrimmed.obj, quality-untrimmed.json hold the optimized web that reaches past the curve.
 void writeRunOutputs(const LoadedJob& job, const RunResult& result,
                      const std::filesystem::path& dir);
 

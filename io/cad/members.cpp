@@ -21,6 +21,7 @@
 
 #include "io/job.h"
 #include "kernel/analysis/quality.h"
+#include "kernel/lattice/plane_fit.h"
 
 namespace hexweb::io::cad {
 
@@ -38,19 +39,6 @@ std::string memberName(const lattice::Polyline& pl) {
 
 bool has(const std::vector<std::string>& v, const char* s) {
   return std::find(v.begin(), v.end(), s) != v.end();
-}
-
-// Least-squares plane of the points (PCA), as n·x = d.
-lattice::Plane fitPlane(const std::vector<Eigen::Vector3d>& pts) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : pts) mean += p;
-  mean /= static_cast<double>(pts.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : pts) C += (p - mean) * (p - mean).transpose();
-  lattice::Plane pl;
-  pl.n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0).normalized();
-  pl.d = pl.n.dot(mean);
-  return pl;
 }
 
 // A unit vector perpendicular to n.
@@ -195,7 +183,7 @@ Member buildMember(const lattice::Web& web, int r, size_t k) {
     buildPlanarSpline(m, pts, *info->plane);
   } else if (has(m.properties, "planar") || has(m.properties, "horizontal") ||
              has(m.properties, "vertical") || has(m.properties, "circular")) {
-    lattice::Plane p = fitPlane(pts);
+    lattice::Plane p = lattice::fitPlane(pts);
     if (has(m.properties, "horizontal")) {
       p.n = Eigen::Vector3d::UnitZ();
       p.d = 0;

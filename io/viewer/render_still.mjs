@@ -3,7 +3,7 @@
 // headless Chromium (Debian's chromium, driven by playwright-core from
 // scripts/install-viewer-deps.sh), so a still has exactly the page's color code and legend.
 //
-//   node render_still.mjs REPORT.html OUT_PREFIX [--views top,front,iso] [--color KEY]
+//   hexweb-render REPORT.html OUT_PREFIX (or node render_still.mjs ...) [--views top,front,iso] [--color KEY]
 //        [--size 1200x900] [--fits] [--width PX]
 // writes OUT_PREFIX-<view>.png for each view (OUT_PREFIX.png when OUT_PREFIX ends in .png and
 // one view is asked). KEY: family, planarity, kappa_g, circularity, distance, fairness_ii,
@@ -14,8 +14,32 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import fs from 'node:fs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
+// HEXWEB_NPM_MODULES, else node_modules beside this file (build tree, install prefix: see
+// bin/hexweb-render), else the source tree's .deps/npm (scripts/install-viewer-deps.sh).
 const modulesDir = process.env.HEXWEB_NPM_MODULES ||
-  path.join(here, '..', '..', '.deps', 'npm', 'node_modules');
+  [path.join(here, 'node_modules'), path.join(here, '..', '..', '.deps', 'npm', 'node_modules')]
+    .find((d) => fs.existsSync(path.join(d, 'playwright-core'))) ||
+  path.join(here, 'node_modules');
+
+export const usage = `usage: hexweb-render REPORT.html OUT_PREFIX [options]
+
+PNG stills of a hexweb report.html (written by hexweb run, planar, deform) in headless Chromium:
+the page's own fixed views, with its colour code and legend. Writes OUT_PREFIX-<view>.png per
+view, or OUT_PREFIX itself when it ends in .png and one view is asked.
+
+options:
+  --views LIST   comma-separated views among top, front, iso (default iso)
+  --color KEY    family, planarity, kappa_g, circularity, distance, fairness_ii, fairness_iii
+                 (default: the page's first figure)
+  --size WxH     image size in pixels (default 1200x900)
+  --width PX     line width in pixels
+  --fits         draw the fitted planes / circles
+  -h, --help     this text
+
+Needs node, Chromium (/usr/bin/chromium, or HEXWEB_CHROMIUM) and playwright-core
+(HEXWEB_NPM_MODULES, else found beside the script). Exit 0 on success, 2 on bad arguments,
+1 on failure.
+`;
 
 export const chromiumArgs = ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader',
   '--disable-quic', '--no-first-run', '--disable-background-networking',
@@ -58,6 +82,7 @@ async function main(argv) {
   const pos = [], opt = { views: 'iso', size: '1200x900' };
   for (let k = 0; k < argv.length; ++k) {
     const a = argv[k];
+    if (a === '--help' || a === '-h') { process.stdout.write(usage); return 0; }
     if (a === '--fits') opt.fits = true;
     else if (a.startsWith('--')) {
       if (k + 1 >= argv.length) throw Object.assign(new Error(`${a}: missing value`), { code: 2 });
@@ -65,8 +90,7 @@ async function main(argv) {
     } else pos.push(a);
   }
   if (pos.length !== 2) {
-    console.error('usage: render_still.mjs REPORT.html OUT_PREFIX [--views top,front,iso] ' +
-      '[--color KEY] [--size WxH] [--fits] [--width PX]');
+    console.error(usage);
     return 2;
   }
   const [file, out] = pos;
@@ -103,7 +127,7 @@ async function main(argv) {
 
 if (process.argv[1] && path.resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
   main(process.argv.slice(2)).then((c) => process.exit(c), (e) => {
-    console.error(`render_still: ${e.message}`);
+    console.error(`hexweb-render: ${e.message}`);
     process.exit(e.code === 2 ? 2 : 1);
   });
 }

@@ -201,6 +201,17 @@ if (D.boundary && D.boundary.points.length > 1) {
   scene.add(boundary);
 }
 
+// The margin past the boundary curve (a trimmed run): the untrimmed web's edges that the
+// trimmed web does not have, gray, off at first.
+let margin = null;
+if (D.margin && D.margin.segments.length > 3) {
+  const m = decode(D.margin.segments, D.scale);
+  for (let k = 0; k < m.length; ++k) m[k] -= center[k % 3];
+  margin = lineObject(m, null, 1, 0, 0x9a9a9a);
+  margin.visible = false;
+  scene.add(margin);
+}
+
 // ---- fitted planes / circles: the polyline projected onto its fit, a light curve
 function fitCurve(pl) {
   const pts = pl.vertices.map(pos);
@@ -504,6 +515,7 @@ askedOnly.checked = true;
 askedOnly.addEventListener('change', recolor);
 $('showSurface').addEventListener('change', () => { if (surface) surface.visible = $('showSurface').checked; render(); });
 $('showBoundary').addEventListener('change', () => { if (boundary) boundary.visible = $('showBoundary').checked; render(); });
+$('showMargin').addEventListener('change', () => { if (margin) margin.visible = $('showMargin').checked; render(); });
 $('showFits').addEventListener('change', () => { updateFits(); render(); });
 $('showTriviality').addEventListener('change', () => { updateTriviality(); render(); });
 $('showTriviality').disabled = !T;
@@ -511,6 +523,8 @@ if (params.get('triviality') === '1' && T) $('showTriviality').checked = true;
 trivialityPanel();
 $('showSurface').disabled = !surface;
 $('showBoundary').disabled = !boundary;
+$('showMargin').disabled = !margin;
+if (!margin) $('showMargin').parentElement.style.display = 'none';
 $('lineWidth').addEventListener('input', () => {
   const fat = families.some((f) => f.object && f.object.isLineSegments2);
   if (fat !== lineWidth() > 1) buildFamilyObjects();

@@ -35,7 +35,21 @@ add_custom_command(
   COMMENT "Inlining three.js and the report.html viewer"
   VERBATIM)
 list(APPEND HEXWEB_IO_HTML_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
-# hexweb-render: PNG stills of a report.html (io/viewer/render_still.mjs) beside the hexweb binary.
-file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bin/hexweb-render
-     CONTENT "#!/bin/sh\n# PNG heat maps of a report.html: see ${CMAKE_CURRENT_LIST_DIR}/render_still.mjs\nHEXWEB_NPM_MODULES=\"\${HEXWEB_NPM_MODULES:-${HEXWEB_NPM_MODULES}}\" exec node \"${CMAKE_CURRENT_LIST_DIR}/render_still.mjs\" \"$@\"\n"
-     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+# hexweb-render: PNG stills of a report.html. The same layout in the build tree and an install
+# prefix: bin/hexweb-render finds ../share/hexweb/render/render_still.mjs and node_modules there.
+configure_file(${CMAKE_CURRENT_LIST_DIR}/hexweb-render ${PROJECT_BINARY_DIR}/bin/hexweb-render
+               COPYONLY)
+configure_file(${CMAKE_CURRENT_LIST_DIR}/render_still.mjs
+               ${PROJECT_BINARY_DIR}/share/hexweb/render/render_still.mjs COPYONLY)
+if(EXISTS ${HEXWEB_NPM_MODULES}/playwright-core
+   AND NOT EXISTS ${PROJECT_BINARY_DIR}/share/hexweb/render/node_modules)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/hexweb/render/node_modules)
+  file(CREATE_LINK ${HEXWEB_NPM_MODULES}/playwright-core
+       ${PROJECT_BINARY_DIR}/share/hexweb/render/node_modules/playwright-core SYMBOLIC)
+endif()
+install(PROGRAMS ${CMAKE_CURRENT_LIST_DIR}/hexweb-render DESTINATION bin)
+install(FILES ${CMAKE_CURRENT_LIST_DIR}/render_still.mjs DESTINATION share/hexweb/render)
+if(EXISTS ${HEXWEB_NPM_MODULES}/playwright-core)
+  install(DIRECTORY ${HEXWEB_NPM_MODULES}/playwright-core
+          DESTINATION share/hexweb/render/node_modules USE_SOURCE_PERMISSIONS)
+endif()

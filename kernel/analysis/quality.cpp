@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "kernel/lattice/plane_fit.h"
 #include "kernel/planar/plane_web.h"
 
 namespace hexweb::analysis {
@@ -92,13 +93,8 @@ const std::vector<int>& boundaryLoopFor(const lattice::Lattice& L, const Eigen::
 
 double planarityOf(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 4) return 0.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) C += (p - mean) * (p - mean).transpose();
-  const Eigen::Vector3d n =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0).normalized();
+  const lattice::PcaFit fit = lattice::fitPca(points);
+  const Eigen::Vector3d &mean = fit.mean, &n = fit.e3;
   double m = 0.0;
   for (const auto& p : points) m = std::max(m, std::abs(n.dot(p - mean)));
   return m;
@@ -127,15 +123,8 @@ double circularityOf(const std::vector<Eigen::Vector3d>& points) {
   // Least-squares plane (PCA) and Pratt's algebraic circle fit [Pra87] of the projections,
   // computed here from the points alone so that the figure checks the optimizer's own fit.
   const double n = static_cast<double>(points.size());
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= n;
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) C += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  const Eigen::Vector3d e3 = es.eigenvectors().col(0).normalized();
-  const Eigen::Vector3d e1 = es.eigenvectors().col(2).normalized();
-  const Eigen::Vector3d e2 = e3.cross(e1);
+  const lattice::PcaFit fit = lattice::fitPca(points);
+  const Eigen::Vector3d &mean = fit.mean, &e1 = fit.e1, &e2 = fit.e2, &e3 = fit.e3;
   std::vector<Eigen::Vector2d> xi;
   double rho = 0.0, m = 0.0, line = 0.0;
   for (const auto& p : points) {

@@ -7,7 +7,10 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
+
+#include "kernel/lattice/plane_fit.h"
 
 namespace hexweb::lattice {
 
@@ -51,12 +54,21 @@ double distanceToOutline(const std::vector<std::vector<Eigen::Vector2d>>& loops,
   return std::sqrt(best);
 }
 
+constexpr double kMaxCandidates = 1e8;
+
 // Points of the lattice with edge h inside the outline or within `margin` of it.
 std::vector<IJ> pointsInside(const std::vector<std::vector<Eigen::Vector2d>>& loops, double h,
                              Eigen::Vector2d lo, Eigen::Vector2d hi, double margin) {
   lo.array() -= margin;
   hi.array() += margin;
   const double s3 = std::sqrt(3.0) / 2.0;
+  // A bound on the work, not a search that runs on: an outline whose box holds more lattice
+  // points than any footprint lattice could use is a degenerate outline or a typo in `edge`.
+  const double candidates = ((hi.y() - lo.y()) / (s3 * h) + 3.0) * ((hi.x() - lo.x()) / h + 3.0);
+  if (!(candidates <= kMaxCandidates))
+    throw std::invalid_argument("the lattice would have " + std::to_string(candidates) +
+                                " candidate points in the outline's box (edge " +
+                                std::to_string(h) + "); at most 1e8 are searched");
   const int j0 = static_cast<int>(std::floor(lo.y() / (s3 * h))) - 1;
   const int j1 = static_cast<int>(std::ceil(hi.y() / (s3 * h))) + 1;
   std::vector<IJ> pts;
@@ -111,16 +123,11 @@ std::vector<IJ> largestPiece(const std::vector<IJ>& pts) {
 PlaneFrame fitFrame(const std::vector<Eigen::Vector3d>& points) {
   PlaneFrame f;
   if (points.empty()) return f;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) C += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  f.origin = mean;
-  f.e3 = es.eigenvectors().col(0).normalized();
+  const PcaFit p = fitPca(points);
+  f.origin = p.mean;
+  f.e3 = p.e3;
   if (f.e3.z() < 0.0) f.e3 = -f.e3;
-  f.e1 = es.eigenvectors().col(2).normalized();
+  f.e1 = p.e1;
   f.e2 = f.e3.cross(f.e1);
   return f;
 }
@@ -146,6 +153,16 @@ Footprint footprintLattice(const std::vector<std::vector<Eigen::Vector2d>>& outl
   }
   if (!(area > 0.0) || !std::isfinite(area))
     throw std::invalid_argument("the outline of the footprint encloses no area");
+  // Seen along its best-fit plane the outline must enclose a real part of its box: a tube's two
+  // rims, seen from the side, enclose almost nothing.
+  const Eigen::Vector2d extent = hi - lo;
+  if (area < 1e-3 * extent.x() * extent.y() || area < 1e-6 * extent.squaredNorm()) {
+    std::ostringstream o;
+    o.precision(3);
+    o << "the outline of the footprint is degenerate: seen along its best-fit plane it encloses "
+      << area / (extent.x() * extent.y()) << " of its bounding box";
+    throw std::invalid_argument(o.str());
+  }
   // Holes count negatively; the largest loop is the outer one.
   double outer = 0.0;
   for (const auto& loop : outline) outer = std::max(outer, std::abs(signedArea(loop)));

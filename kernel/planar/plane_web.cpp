@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kernel/lattice/plane_fit.h"
+
 namespace hexweb::planar {
 
 PlaneFamily PlaneFamily::pencil(const Eigen::Vector3d& point, const Eigen::Vector3d& axis,
@@ -108,16 +110,7 @@ lattice::Plane verticalPlaneFit(const std::vector<Eigen::Vector3d>& points) {
 
 std::optional<lattice::Plane> fitPlane(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 3) return std::nullopt;
-  Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (const auto& p : points) m += p;
-  m /= static_cast<double>(points.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) C += (p - m) * (p - m).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  lattice::Plane P;
-  P.n = es.eigenvectors().col(0);
-  P.d = P.n.dot(m);
-  return P;
+  return lattice::fitPlane(points);
 }
 
 double bboxDiagonal(const Eigen::MatrixX3d& V) {

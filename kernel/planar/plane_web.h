@@ -65,7 +65,7 @@ struct PlanarityReport {
 };
 PlanarityReport webPlanarity(const lattice::Web& web);
 
-// Least-squares plane of points (PCA); nullopt for fewer than 3 points.
+// lattice::fitPlane (the least-squares plane, PCA); nullopt for fewer than 3 points.
 std::optional<lattice::Plane> fitPlane(const std::vector<Eigen::Vector3d>& points);
 // The vertical plane through the least-squares line of the points' xy projections (the plane a
 // "vertical" polyline is asked to lie in, as analysis::verticalityOf measures it); >= 2 points.

@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "kernel/lattice/plane_fit.h"
+
 namespace hexweb::terms {
 
 namespace {
@@ -41,17 +43,12 @@ CircleFit fitCircle(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 3) throw std::invalid_argument("circle fit: needs at least 3 points");
   CircleFit f;
   const double n = static_cast<double>(points.size());
-  for (const auto& p : points) f.origin += p;
-  f.origin /= n;
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) C += (p - f.origin) * (p - f.origin).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
   // e3: normal (smallest eigenvalue), e1: principal direction, e2 = e3 × e1 (det +1).
-  const Eigen::Vector3d e3 = es.eigenvectors().col(0).normalized();
-  const Eigen::Vector3d e1 = es.eigenvectors().col(2).normalized();
-  f.frame.col(0) = e1;
-  f.frame.col(1) = e3.cross(e1);
-  f.frame.col(2) = e3;
+  const lattice::PcaFit pca = lattice::fitPca(points);
+  f.origin = pca.mean;
+  f.frame.col(0) = pca.e1;
+  f.frame.col(1) = pca.e2;
+  f.frame.col(2) = pca.e3;
 
   std::vector<Eigen::Vector3d> xi;
   double rho = 0.0;

@@ -3,21 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-namespace hexweb::terms {
+#include "kernel/lattice/plane_fit.h"
 
-lattice::Plane fitPlane(const std::vector<Eigen::Vector3d>& points) {
-  lattice::Plane pl;
-  if (points.empty()) return pl;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) C += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  pl.n = es.eigenvectors().col(0).normalized();
-  pl.d = pl.n.dot(mean);
-  return pl;
-}
+namespace hexweb::terms {
 
 PlanarTerm::PlanarTerm(solve::Problem& problem,
                        const std::vector<const lattice::Polyline*>& polylines, PlaneKind kind,
@@ -30,7 +18,7 @@ PlanarTerm::PlanarTerm(solve::Problem& problem,
     for (int v : pl->vertices) pts.push_back(x.segment<3>(3 * v));
     std::vector<double> init;
     if (kind == PlaneKind::Free) {
-      const lattice::Plane p = fitPlane(pts);
+      const lattice::Plane p = lattice::fitPlane(pts);
       init = {p.n.x(), p.n.y(), p.n.z(), p.d};
     } else if (kind == PlaneKind::Vertical) {
       // Least-squares line in xy: the plane normal is its 2D normal.

@@ -40,8 +40,4 @@ class PlanarTerm : public solve::Term {
   std::string name_;
 };
 
-// Least-squares plane of points (PCA): unit normal and offset, normal of the smallest
-// eigenvalue. For fewer than 3 points or collinear points the normal is any perpendicular.
-lattice::Plane fitPlane(const std::vector<Eigen::Vector3d>& points);
-
 }  // namespace hexweb::terms

@@ -120,6 +120,25 @@ write("fig05_normal_planes.json", {
     "curves": fig5, "c": 1.5, "domain": {"u": [0, 1], "v": [0, 1]}, "h": 0.025})
 
 
+# A fabrication-ready continuous planar web: the Fig. 5 construction five times larger (about
+# 9 x 6 x 12 m), gentler curves and the domain kept off its edge, so that every member bends
+# gently enough for 0.3 m ribs. `hexweb planar` samples it, `hexweb export --job
+# vault_export.json` makes the STEP with ribs (README "Using it").
+def scaled(poles, s):
+    return [[round(s * x, 6) for x in p] for p in poles]
+
+
+vault = [bspline(scaled(curve_along(0, 6, 0.12, 0.05, (0.0, 0.0)), 5), 2),
+         bspline(scaled(curve_along(1, 6, -0.12, 0.05, (0.1, 0.0)), 5), 2),
+         bspline(scaled(curve_along(2, 6, 0.096, 0.05, (0.2, 0.1)), 5), 2)]
+write("vault_normal_planes.json", {
+    "format": "hexweb-planar/1", "name": "vault-normal-planes", "units": "m",
+    "curves": vault, "c": 1.5, "domain": {"u": [0.1, 0.9], "v": [0.1, 0.9]}, "h": 0.05})
+write("vault_export.json", {
+    "format": "hexweb-job/1",
+    "export": {"step": True, "cutlist": True, "layout": True,
+               "profiles": {"depth": 0.3, "thickness": 0.04}}})
+
 def deform(name, n, aux, fairing, mode, drag):
     # u, v in [0, 1], w = 1 - u - v in [-1, 1]: the whole square is the domain.
     curves = [bspline(curve_along(0, n, 0.3, 0.15, (0.0, 0.0)), n - 4),

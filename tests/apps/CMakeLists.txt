@@ -10,3 +10,13 @@ add_subdirectory(freecad)
 add_subdirectory(unseen)
 add_subdirectory(run_job)
 add_subdirectory(minimal)
+add_subdirectory(trimmed)
+add_subdirectory(damaged)
+# README.md's "Using it" block, run as it stands (label cli).
+add_test(NAME readme_commands COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh
+                                      ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(readme_commands PROPERTIES LABELS cli TIMEOUT 300)
+# cmake --install into a temporary prefix and the installed copy run from there (label cli).
+add_test(NAME install_prefix COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                                     ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties(install_prefix PROPERTIES LABELS cli TIMEOUT 300)

@@ -436,6 +436,14 @@ RunResult runJob(const fs::path& job, const fs::path& out) {
   return r;
 }
 
+// The optimized web's file of a run folder: "web-untrimmed.json" / "quality-untrimmed.json" when
+// the job trimmed (web.json is then the trimmed result), else the file itself.
+std::filesystem::path untrimmedOf(const std::filesystem::path& dir, const std::string& name) {
+  const std::filesystem::path p = dir / name;
+  const std::filesystem::path u = dir / (p.stem().string() + "-untrimmed" + p.extension().string());
+  return std::filesystem::exists(u) ? u : p;
+}
+
 // ---- web.json, read and measured independently -------------------------------------------------
 
 struct Web {
@@ -616,8 +624,8 @@ std::string markdown(const std::vector<TableRow>& rows, const std::map<Kind, jso
        "`project` start's, given as 'start'). Fig. 4: the own homogeneous spread of the planes "
        "of the planar polylines (≥ 5e-3 = non-trivial) and quality.json's verdict. T: wall time "
        "of `hexweb run`. Footprint rows with a boundary are also trimmed by the program "
-       "(web-trimmed.json); the figures and #V are those of the whole web (quality.json, "
-       "web.json).\n\n";
+       "(web.json); the figures and #V are those of the whole web (quality-untrimmed.json, "
+       "web-untrimmed.json).\n\n";
   o << "| kind | reference | #V | T [s] |";
   for (const auto& c : kColumns) o << " " << c.second << " |";
   o << " edge ratio | Fig. 4 | result |\n|---|---|---:|---:|";
@@ -735,9 +743,9 @@ TEST(Minimal, JobsOnUntunedReferencesMeetTheirFig11Row) {
       table.push_back(t);
       continue;
     }
-    const json q = readJson(dir / stem / "quality.json");
+    const json q = readJson(untrimmedOf(dir / stem, "quality.json"));
     const json& f = q.at("figures");
-    const Web web = readWeb(dir / stem / "web.json");
+    const Web web = readWeb(untrimmedOf(dir / stem, "web.json"));
     t.vertices = static_cast<int>(web.V.size());
     check(std::abs(q.at("bbox_diagonal").get<double>() - web.diagonal) <= 1e-9 * web.diagonal,
           "bbox diagonal differs from web.json's");

@@ -19,6 +19,14 @@ namespace {
 const std::string kHexweb = std::string(HEXWEB_BINARY_DIR) + "/bin/hexweb";
 const fs::path kManifest = fs::path(HEXWEB_SOURCE_DIR) / "models" / "fig11.json";
 
+// The optimized web's file of a run folder: "web-untrimmed.json" / "quality-untrimmed.json" when
+// the job trimmed (web.json is then the trimmed result), else the file itself.
+std::filesystem::path untrimmedOf(const std::filesystem::path& dir, const std::string& name) {
+  const std::filesystem::path p = dir / name;
+  const std::filesystem::path u = dir / (p.stem().string() + "-untrimmed" + p.extension().string());
+  return std::filesystem::exists(u) ? u : p;
+}
+
 json readJson(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
@@ -42,7 +50,10 @@ TEST(Fig11, EveryRowMeetsThePaperWithItsWeights) {
     const json& ours = row["ours"];
     const json& paper = row["paper"];
     EXPECT_GE(ours["vertices"].get<int>(), paper["vertices"].get<int>());
-    const json quality = readJson(out / row["output"].get<std::string>() / "quality.json");
+    // The table compares the optimized web with the paper (before trimming: m_bdry is the curve
+    // on the web).
+    const json quality =
+        readJson(untrimmedOf(out / row["output"].get<std::string>(), "quality.json"));
     EXPECT_EQ(quality["vertices"].get<int>(), ours["vertices"].get<int>());
     for (const auto& [name, limit] : paper["figures"].items()) {
       if (limit.is_null()) continue;

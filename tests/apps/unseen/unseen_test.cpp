@@ -89,6 +89,14 @@ std::string copyJobReplacing(const std::string& jobName, const std::string& from
   return copy;
 }
 
+// The optimized web's file of a run folder: "web-untrimmed.json" / "quality-untrimmed.json" when
+// the job trimmed (web.json is then the trimmed result), else the file itself.
+std::filesystem::path untrimmedOf(const std::filesystem::path& dir, const std::string& name) {
+  const std::filesystem::path p = dir / name;
+  const std::filesystem::path u = dir / (p.stem().string() + "-untrimmed" + p.extension().string());
+  return std::filesystem::exists(u) ? u : p;
+}
+
 // ---- web.json, read independently --------------------------------------------------------------
 
 struct Web {
@@ -339,9 +347,9 @@ TEST_P(UnseenCurves, Fig07JobGivesGeodesicWebThroughTheCurve) {
                 d / "err.txt");
   ASSERT_EQ(r.code, 0) << cc.name << ": " << r.err;
 
-  const json q = readJson(d / "out" / "quality.json");
+  const json q = readJson(untrimmedOf(d / "out", "quality.json"));
   const json& f = q.at("figures");
-  const Web web = readWeb(d / "out" / "web.json");
+  const Web web = readWeb(untrimmedOf(d / "out", "web.json"));
   const double diag = web.diagonal;
   EXPECT_NEAR(q.at("bbox_diagonal").get<double>(), diag, 1e-9 * diag);
 
@@ -374,7 +382,7 @@ TEST_P(UnseenCurves, Fig07JobGivesGeodesicWebThroughTheCurve) {
   const Plane plane = fitPlane(curve);
   std::vector<Vector2d> outline;
   for (const auto& p : curve) outline.push_back(plane.toPlane(p));
-  const Web trimmed = readWeb(d / "out" / "web-trimmed.json");
+  const Web trimmed = readWeb(d / "out" / "web.json");  // the result: trimmed
   int outside = 0;
   for (const auto& v : trimmed.V) outside += insidePolygon(outline, plane.toPlane(v)) ? 0 : 1;
   EXPECT_EQ(outside, 0) << cc.name << ": trimmed vertices outside the curve";
@@ -469,9 +477,9 @@ TEST_P(UnseenSurfaces, Fig10JobGivesCircularArcs) {
                 d / "err.txt");
   ASSERT_EQ(r.code, 0) << sc.name << ": " << r.err;
 
-  const json q = readJson(d / "out" / "quality.json");
+  const json q = readJson(untrimmedOf(d / "out", "quality.json"));
   const json& f = q.at("figures");
-  const Web web = readWeb(d / "out" / "web.json");
+  const Web web = readWeb(untrimmedOf(d / "out", "web.json"));
   const double diag = web.diagonal;
   EXPECT_NEAR(q.at("bbox_diagonal").get<double>(), diag, 1e-9 * diag);
 
