@@ -34,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "io/json_reader.h"
+
 namespace hexweb::io {
 
 namespace {
@@ -464,13 +466,9 @@ reference::Surface readPly(const fs::path& file) {
 
 // ---- Boundary curves.
 reference::BoundaryCurve readJsonBoundary(const fs::path& file) {
-  const std::string text = readAll(file);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    fail(file, std::string("invalid JSON: ") + e.what());
-  }
+  // The shared reader: syntax errors with line and column, and numbers that overflow a double
+  // (out_of_range 406, found by tests/fuzz/cli_mutation.py), as InputError naming the file.
+  const nlohmann::json j = parseJsonText(readAll(file), file.string());
   if (!j.is_object()) fail(file, "expected a JSON object {\"points\": [...], \"closed\": ...}");
   if (!j.contains("points")) fail(file, "points: missing");
   const nlohmann::json& pts = j["points"];

@@ -13,8 +13,17 @@ SURFACES = os.path.join(SRC, "models", "surfaces")
 SEEDS = [  # (file, what it is)
     ("tower_top.step", "surface"), ("dome.igs", "surface"), ("wave.stl", "surface"),
     ("saddle.obj", "surface"), ("hill.ply", "surface"), ("fig07_boundary.json", "curve"),
-    (os.path.join("..", "jobs", "fig06_planar_web.json"), "job"),
+    ("job", "job"),  # a small planar job on the tower top (below), itself damaged
 ]
+# The job seed: what a bundled job holds, at a size and iteration count a mutation run can afford
+# (a bundled job itself runs for seconds, and a mutation that leaves it valid is not a hang).
+JOB_SEED = json.dumps({
+    "format": "hexweb-job/1", "name": "mutation-seed", "description": "a planar web",
+    "reference": {"surface": "tower_top.step"}, "lattice": {"vertices": 300},
+    "properties": [{"family": r, "property": "planar", "weight": 9} for r in (1, 2, 3)],
+    "fairing": [{"family": [1, 2, 3], "order": 3, "weight": 0.01}],
+    "proximity": {"weight": 1}, "solver": {"max_iterations": 3, "time_limit_s": 20}},
+    indent=2).encode()
 
 
 def mutate(data, rng):
@@ -65,11 +74,11 @@ def main():
     try:
         for k in range(a.cases):
             name, kind = SEEDS[k % len(SEEDS)]
-            src = os.path.join(SURFACES, name)
-            data = mutate(open(src, "rb").read(), rng)
+            seed = JOB_SEED if kind == "job" else open(os.path.join(SURFACES, name), "rb").read()
+            data = mutate(seed, rng)
             base = os.path.basename(name)
             if kind == "job":  # the job itself damaged; its reference path made absolute
-                data = data.replace(b"../surfaces/", (SURFACES + "/").encode())
+                data = data.replace(b"tower_top.step", os.path.join(SURFACES, "tower_top.step").encode())
                 job_path = os.path.join(work, "case.json")
                 open(job_path, "wb").write(data)
             else:

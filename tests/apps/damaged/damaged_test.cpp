@@ -169,3 +169,21 @@ TEST_F(Damaged, DeformThatCannotMeetCorollary4ExitsThree) {
   const std::string summary = slurp(out / "summary.json");
   EXPECT_NE(summary.find("\"success\": false"), std::string::npos) << summary;
 }
+
+// A boundary curve whose number overflows a double (found by tests/fuzz/cli_mutation.py: it was
+// an internal error, exit 1): a JSON error of that file, exit 2.
+TEST_F(Damaged, CurveWithANumberThatOverflows) {
+  const fs::path curve = dir_ / "overflow.json";
+  spit(curve,
+       R"({"closed": true, "points": [[0, 0, 0], [10, 0, 1.3E7701], [10, 10, 0], [0, 10, 0]]})");
+  spit(
+      dir_ / "job.json",
+      R"({"format": "hexweb-job/1", "reference": {"boundary": ")" + curve.string() +
+          R"("}, "lattice": {"vertices": 300}, "properties": [{"family": 1, "property": "geodesic"}],
+  "boundary": {"weight": 1}})");
+  const Result r = run(dir_ / "job.json", dir_ / "out");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("overflow.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("number overflow"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}

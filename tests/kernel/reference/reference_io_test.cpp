@@ -221,7 +221,7 @@ TEST(ReferenceIo, JsonBoundary) {
   const fs::path closed = write("closed.json", R"({"points": [[0,0,0],[1,0,0]], "closed": 1})");
   expectInputError([&] { readBoundary(closed); }, closed, "closed");
   const fs::path syntax = write("syntax.json", R"({"points": [)");
-  expectInputError([&] { readBoundary(syntax); }, syntax, "invalid JSON");
+  expectInputError([&] { readBoundary(syntax); }, syntax, "expected valid JSON");
 }
 
 TEST(ReferenceIo, StepEdgesAreChainedIntoOneCurve) {
