@@ -84,7 +84,7 @@ struct BoundarySpec {
   bool modeGiven = false;
   double weight = 1.0;
   int samples = 0;    // closest, on-web: samples of the curve (0 = 4 x boundary vertices)
-  bool trim = false;  // also write the web trimmed to the curve (web-trimmed.json/.obj)
+  bool trim = false;  // the result is the web trimmed to the curve (web-untrimmed.* beside it)
   bool trimGiven = false;
 };
 
@@ -102,8 +102,8 @@ struct SolverSpec {
   // 0: chosen from the lattice's vertex count (levelsFor).
   int levels = 0;
   int coarseIterations = 0;  // iteration limit on each coarse level (0: max_iterations)
-  // "figures" (default): also stop once the shape figures and the energy stop improving (see
-  // run_job.cpp FigureStall); "energy": only the tolerances and limits stop the solve.
+  // "figures" (default): also stop once the figures stop improving (see run_job.cpp
+  // FigureStall); "energy": only the tolerances and limits stop the solve.
   bool stopWhenFiguresStall = true;
   // Stop as soon as every listed relative quality figure (quality.json names) is at or below
   // its value, e.g. {"planarity": 0.009}. Empty: run to convergence.

@@ -42,6 +42,9 @@ int cmdRun(const std::string& jobFile, const std::string& outDir, const CommonFl
     std::fprintf(stderr, "\n");
   };
   const RunResult r = runJob(lj, progress);
+  if (!flags.quiet && lj.job.solver.levels == 0)
+    std::fprintf(stderr, "hexweb: default solver.levels: %d (from %d vertices, io::levelsFor)\n",
+                 r.levels, r.initial.lattice.numVertices());
   writeRunOutputs(lj, r, outDir);
   // The result: the trimmed web when the job trims (web.json), as in quality.json.
   const analysis::QualityReport& q = r.trimmed ? r.trimmedQuality : r.quality;

@@ -1,5 +1,6 @@
 // hexweb command line (ARCHITECTURE.md "Command line"): run, check, dof, planar, deform.
-// Exit 0 on success, 2 on bad input (message on stderr, nothing written), 1 on internal failure.
+// Exit 0 on success, 2 on bad input (message on stderr, nothing written), 3 when a valid input
+// cannot be solved (io::SolveError), 1 on internal failure.
 #include <CLI/CLI.hpp>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>

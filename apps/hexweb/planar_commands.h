@@ -4,7 +4,8 @@
 // triviality, the object of io::trivialityJson) and report.html; deform writes the same for the
 // deformed web plus summary.json (solver summary, the distance of every dragged point to its
 // target, the triviality object). Exit 0 ok, 2 bad input (message on stderr, nothing
-// written), 1 internal failure or a failed solve.
+// written), 3 a solve that cannot satisfy the input (files written, "success": false), 1
+// internal failure.
 #pragma once
 
 #include <filesystem>

@@ -152,8 +152,8 @@ bool meetsTargets(const analysis::QualityReport& q,
 // A cylinder lattice (j periodic, L1 closed) laid onto a reference of cylinder topology: the
 // axis runs through the centroids of its two boundary loops; vertex (i,j) starts at height
 // i/(rows-1) along it, at angle 2π(j + i/2)/around (the half step per row keeps the
-// triangles regular), and is moved to the surface point closest to a point far out along that
-// direction.
+// triangles regular), and is moved to where the line through the axis at its height and angle
+// meets the wall on that side (the closest point where it misses).
 lattice::Web cylinderWeb(const LoadedJob& lj) {
   const io::JobSpec& job = lj.job;
   if (!lj.surface) inputError(job, "lattice.domain", "'cylinder' needs reference.surface");
@@ -427,7 +427,9 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
                                                    const std::vector<std::string>&)>& progress) {
   const io::JobSpec& job = lj.job;
   const lattice::Lattice& L = web.lattice;
-  const analysis::QualityRequest qreq = qualityRequest(lj);
+  // The figures the level's checks read (targets, the stopping rule), without the Fig. 4 test.
+  analysis::QualityRequest qreq = qualityRequest(lj);
+  qreq.measureTriviality = false;
   const analysis::QualityRequest cheap = withoutDistances(qreq);
   // Scales and the shape figures; the distance figures (closest points of many samples) only
   // where a target check needs them.
@@ -588,18 +590,17 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
     if (targets.empty() && !stall.enabled()) return true;
     for (int v = 0; v < probe.V.rows(); ++v)
       probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];
-    // The distance figures only once the others hold, or for the stopping rule.
-    const analysis::QualityReport shape = analysis::measureQuality(probe, cheap);
-    std::optional<analysis::QualityReport> all;
-    if (!targets.empty() && meetsTargets(shape, targets)) {
-      all = analysis::measureQuality(probe, qreq);
-      targetsReached = meetsTargets(*all, targets);
+    if (stall.enabled()) {  // every figure, once
+      const analysis::QualityReport all = analysis::measureQuality(probe, qreq);
+      targetsReached = !targets.empty() && meetsTargets(all, targets);
       if (targetsReached) return false;
+      stalled = stall.push(all);
+      return !stalled;
     }
-    if (!stall.enabled()) return true;
-    if (!all) all = analysis::measureQuality(probe, qreq);
-    stalled = stall.push(*all);
-    return !stalled;
+    // Targets only: the distance figures once the others hold.
+    targetsReached = meetsTargets(analysis::measureQuality(probe, cheap), targets) &&
+                     meetsTargets(analysis::measureQuality(probe, qreq), targets);
+    return !targetsReached;
   };
   solve::Summary summary;
   if (atTargets) {

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -228,7 +230,8 @@ std::string markdown(const Header& h, const std::vector<RowResult>& rows) {
        "weight of the term behind each column. \"ours\": this run, T the median wall time of "
        "load + init + solve of the job as it is (to its own stop: the figures shown), T paper "
        "the same job stopped as soon as it meets the paper's figures (\"(start)\": the start web "
-       "already does, the thresholds being loose); \"paper\": the paper's Fig. 11 (2011 "
+       "already does, the thresholds being loose; \"not reached\": it converged or hit a limit "
+       "first); \"paper\": the paper's Fig. 11 (2011 "
        "hardware). speed-up = the paper's T / our T. Fig. 4: the triviality test of planar webs "
        "(paper Sec. 2) with the "
        "homogeneous spread of 90% of the planes; a trivial planar web (all planes through one "
@@ -242,8 +245,11 @@ std::string markdown(const Header& h, const std::vector<RowResult>& rows) {
   for (const RowResult& r : rows) {
     const io::Fig11Row& p = *r.row;
     o << "| " << mdCell(p.figure) << " | ours | " << r.vertices << " | "
-      << secondsText(r.medianSeconds) << " | " << secondsText(r.medianToPaper)
-      << (r.startMeetsPaper ? " (start)" : "") << " |";
+      << secondsText(r.medianSeconds) << " | "
+      << (std::isnan(r.medianToPaper)
+              ? std::string("not reached")
+              : secondsText(r.medianToPaper) + (r.startMeetsPaper ? " (start)" : ""))
+      << " |";
     for (const std::string& name : io::fig11Figures()) {
       const auto f = r.figures.find(name);
       const auto w = r.weights.find(name);
@@ -272,6 +278,13 @@ std::string markdown(const Header& h, const std::vector<RowResult>& rows) {
 }
 
 OJson optionalJson(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
+
+// Times to the paper's figures, null for a run that did not reach them.
+OJson toPaperJson(const std::vector<double>& t) {
+  OJson a = OJson::array();
+  for (double x : t) a.push_back(std::isnan(x) ? OJson(nullptr) : OJson(x));
+  return a;
+}
 
 std::string tableJson(const Header& h, const std::vector<RowResult>& rows) {
   OJson j = {{"format", "hexweb-fig11-table/1"},
@@ -314,8 +327,9 @@ std::string tableJson(const Header& h, const std::vector<RowResult>& rows) {
          {"ours", ours},
          {"paper", paper},
          {"median_seconds", r.medianSeconds},
-         {"median_seconds_to_paper", r.medianToPaper},
-         {"run_seconds_to_paper", r.secondsToPaper},
+         {"median_seconds_to_paper",
+          std::isnan(r.medianToPaper) ? OJson(nullptr) : OJson(r.medianToPaper)},
+         {"run_seconds_to_paper", toPaperJson(r.secondsToPaper)},
          {"start_meets_paper", r.startMeetsPaper},
          {"run_seconds", r.seconds},
          {"speedup",
@@ -423,13 +437,20 @@ int runTableCommand(const TableOptions& opt) {
         lastRun.emplace(runJob(*last, {}));
         r.seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
         // Again from the loaded reference, stopped at the paper's figures.
+        // The figures rule is off there: only the paper's figures (or a limit) end that run.
         const auto own = last->job.solver.targets;
+        const bool ownStop = last->job.solver.stopWhenFiguresStall;
         last->job.solver.targets.assign(row.figures.begin(), row.figures.end());
+        last->job.solver.stopWhenFiguresStall = false;
         const Clock::time_point t1 = Clock::now();
         const RunResult toPaper = runJob(*last, {});
-        r.secondsToPaper.push_back(last->loadSeconds +
-                                   std::chrono::duration<double>(Clock::now() - t1).count());
+        const double t = std::chrono::duration<double>(Clock::now() - t1).count();
         last->job.solver.targets = own;
+        last->job.solver.stopWhenFiguresStall = ownStop;
+        // A run that ended otherwise (converged short of them, a limit) did not reach them.
+        const bool reached = toPaper.summary.message.rfind("quality targets reached", 0) == 0;
+        r.secondsToPaper.push_back(reached ? last->loadSeconds + t
+                                           : std::numeric_limits<double>::quiet_NaN());
         r.startMeetsPaper = true;
         for (const analysis::Figure* f : toPaper.initialQuality.figures()) {
           const auto paper = row.figures.find(f->name);
@@ -449,7 +470,10 @@ int runTableCommand(const TableOptions& opt) {
                      r.seconds.back(), solve::toString(lastRun->summary.termination));
     }
     r.medianSeconds = median(r.seconds);
-    r.medianToPaper = median(r.secondsToPaper);
+    r.medianToPaper = std::any_of(r.secondsToPaper.begin(), r.secondsToPaper.end(),
+                                  [](double x) { return std::isnan(x); })
+                          ? std::numeric_limits<double>::quiet_NaN()
+                          : median(r.secondsToPaper);
     r.vertices = lastRun->quality.numVertices;
     r.triviality = lastRun->quality.triviality;
     for (const analysis::Figure* f : lastRun->quality.figures())

@@ -232,7 +232,7 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
     }
   }
   q.meanEdge = edgeCount ? edgeSum / static_cast<double>(edgeCount) : 0.0;
-  q.triviality = planar::trivialityTest(web, request.triviality);
+  if (request.measureTriviality) q.triviality = planar::trivialityTest(web, request.triviality);
 
   // The web's triangles, for distances to the web surface.
   std::unique_ptr<reference::TriangleMeshIndex> webIndex;

@@ -63,8 +63,10 @@ struct QualityRequest {
   // the web's vertices to the reference.
   bool proximityReferenceToWeb = false;
   int proximitySamples = 20000;
-  // The Fig. 4 triviality test: tolerance of the verdict etc.
+  // The Fig. 4 triviality test: tolerance of the verdict etc.; off where only the figures are
+  // needed (the solver's per-iteration checks).
   planar::TrivialityOptions triviality;
+  bool measureTriviality = true;
 };
 
 // Figures of `web`: polylines are judged by web.info[r][k].properties.

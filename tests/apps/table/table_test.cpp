@@ -199,12 +199,21 @@ TEST_F(Table, TwoRowsGiveATableWithOursAndPaperLines) {
     EXPECT_EQ(row["median_seconds"].get<double>(), t[1]);
     EXPECT_EQ(ours[3], sig3(t[1]));
     EXPECT_FALSE(ours[20].empty()) << "speed-up";
-    // The same job stopped at the paper's figures: three runs too, the median shown.
-    std::vector<double> tp = row["run_seconds_to_paper"].get<std::vector<double>>();
-    ASSERT_EQ(tp.size(), 3u);
-    std::sort(tp.begin(), tp.end());
-    EXPECT_EQ(row["median_seconds_to_paper"].get<double>(), tp[1]);
-    EXPECT_EQ(ours[4].substr(0, ours[4].find(' ')), sig3(tp[1]));
+    // The same job stopped at the paper's figures: three runs too; the median shown, or "not
+    // reached" when a run ended otherwise (these toy rows ask for figures like κg 1e-9).
+    const json& runs = row["run_seconds_to_paper"];
+    ASSERT_EQ(runs.size(), 3u);
+    const bool all =
+        std::all_of(runs.begin(), runs.end(), [](const json& x) { return x.is_number(); });
+    if (all) {
+      std::vector<double> tp = runs.get<std::vector<double>>();
+      std::sort(tp.begin(), tp.end());
+      EXPECT_EQ(row["median_seconds_to_paper"].get<double>(), tp[1]);
+      EXPECT_EQ(ours[4].substr(0, ours[4].find(' ')), sig3(tp[1]));
+    } else {
+      EXPECT_TRUE(row["median_seconds_to_paper"].is_null());
+      EXPECT_EQ(ours[4], "not reached");
+    }
   }
   // The paper's lines.
   const std::vector<std::string> p1 = tableLine(md, "1", "paper");
