@@ -713,26 +713,41 @@ analysis::QualityRequest trimmedQualityRequest(const LoadedJob& lj) {
   return q;
 }
 
+namespace {
+
+// "Inside the boundary curve" for trimming: inside its outline seen in its best-fit plane.
+class CurveInterior {
+ public:
+  explicit CurveInterior(const reference::BoundaryCurve& curve)
+      : frame_(lattice::fitFrame(curve.points())), outline_(1) {
+    for (const auto& p : curve.points()) outline_[0].push_back(frame_.toPlane(p));
+  }
+  bool contains(const Eigen::Vector3d& p) const {
+    return lattice::insideOutline(outline_, frame_.toPlane(p));
+  }
+
+ private:
+  lattice::PlaneFrame frame_;
+  std::vector<std::vector<Eigen::Vector2d>> outline_;
+};
+
+}  // namespace
+
 bool isTrimmedResult(const LoadedJob& lj, const lattice::Web& web) {
   const io::JobSpec& job = lj.job;
   if (!(job.boundary.enabled && job.boundary.trim && lj.boundary)) return false;
-  const lattice::PlaneFrame frame = lattice::fitFrame(lj.boundary->points());
-  std::vector<std::vector<Eigen::Vector2d>> outline(1);
-  for (const auto& p : lj.boundary->points()) outline[0].push_back(frame.toPlane(p));
+  const CurveInterior inside(*lj.boundary);
   for (int v = 0; v < web.V.rows(); ++v)
-    if (!lattice::insideOutline(outline, frame.toPlane(web.V.row(v).transpose()))) return false;
+    if (!inside.contains(web.V.row(v).transpose())) return false;
   return true;
 }
 
 lattice::Web trimToCurve(const io::JobSpec& job, const lattice::Web& web,
                          const reference::BoundaryCurve& curve) {
-  const lattice::PlaneFrame frame = lattice::fitFrame(curve.points());
-  std::vector<std::vector<Eigen::Vector2d>> outline(1);
-  for (const auto& p : curve.points()) outline[0].push_back(frame.toPlane(p));
+  const CurveInterior inside(curve);
   const lattice::Lattice& L = web.lattice;
   std::vector<char> in(L.numVertices(), 0);
-  for (int v = 0; v < L.numVertices(); ++v)
-    in[v] = lattice::insideOutline(outline, frame.toPlane(web.V.row(v).transpose()));
+  for (int v = 0; v < L.numVertices(); ++v) in[v] = inside.contains(web.V.row(v).transpose());
   std::vector<char> keep(L.numVertices(), 0);
   for (const auto& t : L.triangles())
     if (in[t[0]] && in[t[1]] && in[t[2]]) keep[t[0]] = keep[t[1]] = keep[t[2]] = 1;

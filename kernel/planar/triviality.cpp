@@ -1,12 +1,12 @@
 #include "kernel/planar/triviality.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "kernel/lattice/plane_fit.h"
 #include "kernel/planar/plane_web.h"
 
 namespace hexweb::planar {
@@ -15,18 +15,6 @@ namespace {
 
 bool has(const lattice::PolylineInfo& info, const char* p) {
   return std::find(info.properties.begin(), info.properties.end(), p) != info.properties.end();
-}
-
-// Whether points span a plane: not (nearly) collinear, their second principal extent above
-// 1e-6 of the first. The least-squares "plane" of a straight polyline is any plane through it.
-bool spansPlane(const std::vector<Eigen::Vector3d>& pts) {
-  Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (const auto& p : pts) m += p;
-  m /= static_cast<double>(pts.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : pts) C += (p - m) * (p - m).transpose();
-  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues();
-  return ev[1] > 1e-12 * ev[2];
 }
 
 lattice::Plane horizontalPlane(const std::vector<Eigen::Vector3d>& pts) {
@@ -200,10 +188,13 @@ std::optional<TrivialityReport> trivialityTest(const lattice::Web& web,
         P = horizontalPlane(pts);
       else if (ver)
         P = verticalPlaneFit(pts);
-      else if (spansPlane(pts))
-        P = *fitPlane(pts);
-      else
-        continue;
+      else {
+        // The least-squares plane, where the points span one: a straight polyline (second
+        // principal extent under 1e-6 of the first) lies in any plane through it.
+        const lattice::PcaFit f = lattice::fitPca(pts);
+        if (!(f.spread[1] > 1e-12 * f.spread[2])) continue;
+        P = {f.e3, f.e3.dot(f.mean)};
+      }
       if (!anyProperties) {
         // Unmarked polylines: only a web whose curves are planar is a planar web.
         for (const auto& x : pts)

@@ -11,3 +11,4 @@ target_compile_definitions(test_minimal PRIVATE
 add_dependencies(test_minimal hexweb)
 gtest_discover_tests(test_minimal DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS minimal TIMEOUT 3600)
+target_include_directories(test_minimal PRIVATE ${PROJECT_SOURCE_DIR})

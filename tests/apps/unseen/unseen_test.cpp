@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/apps/run_folder.h"
+
 namespace fs = std::filesystem;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
@@ -89,13 +91,7 @@ std::string copyJobReplacing(const std::string& jobName, const std::string& from
   return copy;
 }
 
-// The optimized web's file of a run folder: "web-untrimmed.json" / "quality-untrimmed.json" when
-// the job trimmed (web.json is then the trimmed result), else the file itself.
-std::filesystem::path untrimmedOf(const std::filesystem::path& dir, const std::string& name) {
-  const std::filesystem::path p = dir / name;
-  const std::filesystem::path u = dir / (p.stem().string() + "-untrimmed" + p.extension().string());
-  return std::filesystem::exists(u) ? u : p;
-}
+using hexweb::testing::untrimmedOf;
 
 // ---- web.json, read independently --------------------------------------------------------------
 
