@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HexwebDependencies)
+include(HexwebSanitizers)
 
 add_subdirectory(kernel)
 add_subdirectory(io)

@@ -240,7 +240,7 @@ void readProperties(const JsonNode& root, JobSpec& job) {
   props->requireArray();
   for (size_t k = 0; k < props->size(); ++k) {
     const JsonNode p = (*props)[k];
-    p.requireObject({"family", "property", "every", "offset", "weight"});
+    p.requireObject({"family", "property", "every", "offset", "weight", "form", "curve"});
     PropertySpec s;
     s.family = p.get("family", "1, 2 or 3").toInt(1, 3, "1, 2 or 3");
     s.property = p.get("property", "one of " + listChoices(polylineProperties()))
@@ -251,6 +251,24 @@ void readProperties(const JsonNode& root, JobSpec& job) {
                           "an integer >= 0 and < every (" + std::to_string(s.every) +
                               (p.has("every") ? "" : ", the default") + ")");
     if (const auto w = p.find("weight")) s.weight = w->toPositive();
+    if (const auto f = p.find("form")) {
+      if (s.property != "planar")
+        f->fail("no form for property \"" + s.property + "\" (it is for \"planar\")",
+                describeJson(f->json()));
+      s.form = f->toChoice({"plane", "local"});
+    }
+    if (const auto c = p.find("curve")) {
+      if (s.property != "congruent")
+        c->fail("no curve for property \"" + s.property + "\" (it is for \"congruent\")",
+                describeJson(c->json()));
+      if (c->json().is_string() && c->json().get<std::string>() == "each-other")
+        s.curveEachOther = true;
+      else
+        s.curveFile =
+            resolveFile(*c, job.file.parent_path(), {".json"}, "\"each-other\" or a curve file");
+    } else if (s.property == "congruent") {
+      p.failMissing("curve", "a master curve file (.json) or \"each-other\"");
+    }
 
     for (size_t q = 0; q < job.properties.size(); ++q) {
       const PropertySpec& o = job.properties[q];

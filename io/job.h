@@ -59,6 +59,14 @@ struct PropertySpec {
   int every = 1;         // every k-th polyline
   int offset = 0;        // starting at this index
   double weight = 1.0;   // normalized weight w (> 0)
+  // planar: "plane" (f_planar, an auxiliary plane per polyline) or "local" (f̃_planar, the
+  // distance of the lines v0v1, v2v3 of every four consecutive vertices; paper Sec. 3.1).
+  std::string form = "plane";
+  // congruent (paper Sec. 3.3, remark after Example 7): the master curve C, a file (a
+  // "hexweb-planar/1" curve or {"points": [...]}), or curveEachOther: C is the first selected
+  // polyline's current shape.
+  std::filesystem::path curveFile = {};
+  bool curveEachOther = false;
 };
 
 struct FairingSpec {

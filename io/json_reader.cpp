@@ -88,8 +88,8 @@ const std::vector<std::string>& knownUnits() {
 }
 
 const std::vector<std::string>& polylineProperties() {
-  static const std::vector<std::string> names = {"geodesic", "planar", "horizontal", "vertical",
-                                                 "circular"};
+  static const std::vector<std::string> names = {"geodesic", "planar",   "horizontal",
+                                                 "vertical", "circular", "congruent"};
   return names;
 }
 

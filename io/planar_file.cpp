@@ -262,4 +262,6 @@ std::string planarToJson(const planar::PlanarWebSurface& web, const planar::Para
   return j.dump(1) + "\n";
 }
 
+planar::NormalPlaneFamily readPlanarCurve(const JsonNode& curve) { return readCurve(curve); }
+
 }  // namespace hexweb::io

@@ -47,6 +47,11 @@ struct DeformFile {
   deform::Options options;
 };
 
+class JsonNode;
+// One curve of the "curves" array ({"degree", "poles", "knots", "multiplicities"}, or Bézier
+// {"poles"}); InputError naming the file and field.
+planar::NormalPlaneFamily readPlanarCurve(const JsonNode& curve);
+
 PlanarFile readPlanarFile(const std::filesystem::path& file);
 PlanarFile parsePlanarFile(const std::string& text, const std::filesystem::path& file);
 DeformFile readDeformFile(const std::filesystem::path& file);

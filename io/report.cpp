@@ -1,5 +1,6 @@
 #include "io/report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -67,6 +68,56 @@ std::string trivialityMarkdown(const std::optional<planar::TrivialityReport>& t,
   return o.str();
 }
 
+// Congruence to the master curve (paper Sec. 3.3): the figure and every polyline, worst first.
+json congruenceJson(const analysis::QualityReport& q) {
+  if (!q.congruence.applies()) return nullptr;
+  json j = figureJson(q.congruence);
+  j["what"] =
+      "per polyline asked to be congruent: the largest distance of its vertices to the master "
+      "curve after the best rigid fit (from scratch, independent of the optimizer's motions); "
+      "worst first";
+  json pls = json::array();
+  for (const auto& d : q.congruenceDeviations)
+    pls.push_back({{"polyline", "L" + std::to_string(d.family) + "(" + std::to_string(d.index) +
+                                    (d.part > 0 ? ", part " + std::to_string(d.part) : "") + ")"},
+                   {"family", d.family},
+                   {"index", d.index},
+                   {"part", d.part},
+                   {"vertices", d.vertices},
+                   {"master", d.master},
+                   {"degenerate", d.degenerate},
+                   {"absolute", d.deviation},
+                   {"relative", d.deviation * q.congruence.scale}});
+  j["polylines"] = pls;
+  j["degenerate_master"] = q.congruenceDegenerateMaster;
+  return j;
+}
+
+std::string congruenceMarkdown(const analysis::QualityReport& q) {
+  if (!q.congruence.applies()) return "";
+  std::ostringstream o;
+  o << "\n## Congruence to the master curve (paper Sec. 3.3)\n\n"
+    << "Largest distance of a polyline's vertices to the master curve after the best rigid fit "
+       "(computed from scratch, not from the optimizer's motions): "
+    << num(*q.congruence.relative()) << " relative, " << num(*q.congruence.overall)
+    << " absolute, over " << q.congruenceDeviations.size() << " polylines.\n\n"
+    << "| polyline | vertices | relative | absolute |\n|---|---|---|---|\n";
+  const size_t shown = std::min<size_t>(q.congruenceDeviations.size(), 10);
+  for (size_t k = 0; k < shown; ++k) {
+    const auto& d = q.congruenceDeviations[k];
+    o << "| L" << d.family << "(" << d.index
+      << (d.part > 0 ? ", part " + std::to_string(d.part) : "") << ")"
+      << (d.master ? (d.degenerate ? " (master, degenerate: its points coincide)" : " (master)")
+                   : "")
+      << " | " << d.vertices << " | " << num(d.deviation * q.congruence.scale) << " | "
+      << num(d.deviation) << " |\n";
+  }
+  if (shown < q.congruenceDeviations.size())
+    o << "\nThe worst " << shown << " of " << q.congruenceDeviations.size()
+      << " polylines; quality.json \"congruence\" lists all.\n";
+  return o.str();
+}
+
 }  // namespace
 
 const char* figureLabel(const std::string& name) {
@@ -94,6 +145,7 @@ std::string qualityToJson(const analysis::QualityReport& q, const analysis::Qual
       "lengths divided by bbox_diagonal, curvatures multiplied by it (web scaled to diagonal 1)";
   j["figures"] = figuresJson(q);
   j["triviality"] = trivialityJson(q.triviality);
+  if (q.congruence.applies()) j["congruence"] = congruenceJson(q);
   if (untrimmed) {
     j["trimmed"] = true;
     j["untrimmed"] = {{"file", "web-untrimmed.json"},
@@ -106,6 +158,7 @@ std::string qualityToJson(const analysis::QualityReport& q, const analysis::Qual
   if (initial) {
     j["initial_figures"] = figuresJson(*initial);
     j["initial_triviality"] = trivialityJson(initial->triviality);
+    if (initial->congruence.applies()) j["initial_congruence"] = congruenceJson(*initial);
   }
   if (summary) {
     json s;
@@ -253,6 +306,10 @@ std::string reportMarkdown(const analysis::QualityReport& q, const analysis::Qua
     o << " |\n";
   }
   o << trivialityMarkdown(q.triviality, initial ? &initial->triviality : nullptr);
+  o << congruenceMarkdown(q);
+  if (initial && initial->congruence.applies() && q.congruence.applies())
+    o << "\nStart web: " << num(*initial->congruence.relative()) << " relative (worst "
+      << "polyline).\n";
   if (untrimmed) {
     o << "\n## Before trimming\n\nThe optimized web reaching past the curve (web-untrimmed.json), "
       << untrimmed->numVertices << " vertices, bounding-box diagonal "

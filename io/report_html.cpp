@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -137,7 +138,8 @@ std::array<std::vector<PolylineFigures>, 3> polylineFigures(
 
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
                        const reference::Surface* surface, const reference::BoundaryCurve* boundary,
-                       const std::string& title, const lattice::Web* untrimmed) {
+                       const std::string& title, const lattice::Web* untrimmed,
+                       const cad::Repetition* repetition) {
   const lattice::Lattice& L = web.lattice;
   const Eigen::MatrixX3d& V = web.V;
   const int nv = L.numVertices();
@@ -175,6 +177,19 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
     d["vertexDistance"] = nullptr;
   }
 
+  // Repetition classes: the member (and rib) class of each polyline that is an exported member.
+  std::map<std::array<int, 3>, int> memberOf;  // (family, index, part) -> member
+  std::vector<int> ribOfMember;
+  if (repetition) {
+    for (size_t m = 0; m < repetition->memberRefs.size(); ++m) {
+      const auto& ref = repetition->memberRefs[m];
+      memberOf[{ref.family, ref.index, ref.part}] = static_cast<int>(m);
+    }
+    ribOfMember.assign(repetition->memberRefs.size(), -1);
+    for (size_t k = 0; k < repetition->ribMember.size(); ++k)
+      ribOfMember[repetition->ribMember[k]] = static_cast<int>(k);
+  }
+
   json pls = json::array();
   for (int r = 1; r <= 3; ++r) {
     const bool fair2 = q.fairnessII.family[r - 1].has_value();
@@ -204,6 +219,14 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
       if (fair3) asked.push_back("fairness_iii");
       if (surface) asked.push_back("distance");
       p["asked"] = asked;
+      if (repetition) {
+        // Class numbers 1.. (0: not an exported member / no rib), as the classes are numbered.
+        const auto it = memberOf.find({r, pl.index, pl.part});
+        const int m = it == memberOf.end() ? -1 : it->second;
+        p["class"] = m >= 0 ? repetition->members.classOf[m] + 1 : 0;
+        const int rb = m >= 0 ? ribOfMember[m] : -1;
+        p["ribClass"] = rb >= 0 ? repetition->ribs.classOf[rb] + 1 : 0;
+      }
       p["values"] = {{"kappa_g", opt(f.kappaG)},           {"planarity", opt(f.planarity)},
                      {"circularity", opt(f.circularity)},  {"fairness_ii", opt(f.fairnessII)},
                      {"fairness_iii", opt(f.fairnessIII)}, {"distance", opt(f.distance)}};
@@ -225,6 +248,25 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
     }
   }
   d["polylines"] = std::move(pls);
+  if (repetition) {
+    const auto classes = [](const cad::ClassSet& set) {
+      json a = json::array();
+      for (const auto& c : set.classes)
+        a.push_back({{"name", c.name},
+                     {"count", c.items.size()},
+                     {"worstDeviation", c.worstDeviation},
+                     {"mirrored", c.mirrored}});
+      return a;
+    };
+    d["repetition"] = {{"tolerance", repetition->tolerance},
+                       {"mirror", repetition->mirror},
+                       {"members", repetition->members.classOf.size()},
+                       {"ribs", repetition->ribs.classOf.size()},
+                       {"memberClasses", classes(repetition->members)},
+                       {"ribClasses", classes(repetition->ribs)}};
+  } else {
+    d["repetition"] = nullptr;
+  }
 
   const std::string u = web.units;
   d["figures"] = json::array({

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/cad/repetition.h"
 #include "kernel/analysis/quality.h"
 #include "kernel/lattice/web.h"
 #include "kernel/reference/surface.h"
@@ -39,9 +40,12 @@ const std::vector<std::array<double, 3>>& heatStops();
 // The page. `surface` and `boundary` may be null; `q` is the run's quality (measureQuality).
 // `untrimmed` (may be null): `web` is trimmed to the boundary curve and this is the optimized
 // web it was cut from (same lattice coordinates); its edges that `web` does not have, the margin
-// past the curve, are a layer of their own, off at first.
+// past the curve, are a layer of their own, off at first. `repetition` (may be null): the
+// repetition classes of the exported members and ribs (io/cad/repetition.h); the page then
+// offers "repetition class" as a colouring and shows each member's classes.
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
                        const reference::Surface* surface, const reference::BoundaryCurve* boundary,
-                       const std::string& title, const lattice::Web* untrimmed = nullptr);
+                       const std::string& title, const lattice::Web* untrimmed = nullptr,
+                       const cad::Repetition* repetition = nullptr);
 
 }  // namespace hexweb::io

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs hexweb's build and test dependencies from Debian 12 packages (OpenBLAS is the BLAS
 # behind CHOLMOD's supernodal factorization, several times faster than the reference BLAS;
-# Chromium runs the report.html tests), then the pinned npm packages of report.html.
+# Chromium runs the report.html tests; clang-14 with its sanitizer and libFuzzer runtimes builds
+# scripts/sanitize.sh), then the pinned npm packages of report.html.
 # Idempotent: what is present is skipped, so a second run costs a few seconds.
 #   scripts/install-deps.sh            everything, FreeCAD included (needed by the FreeCAD tests)
 #   scripts/install-deps.sh --no-freecad   build dependencies only
@@ -11,7 +12,8 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
       libocct-data-exchange-dev libtbb-dev libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev
       libopenblas0-pthread
-      nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev chromium chromium-driver)
+      nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev chromium chromium-driver
+      clang-14 libclang-rt-14-dev libfuzzer-14-dev)
 [[ "${1:-}" == "--no-freecad" ]] || pkgs+=(freecad)
 # npm fetches three.js for report.html (install-viewer-deps.sh); Debian's when there is none.
 command -v npm >/dev/null 2>&1 || pkgs+=(nodejs npm)

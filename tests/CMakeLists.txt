@@ -12,7 +12,7 @@ function(hexweb_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 foreach(dir kernel/lattice kernel/terms kernel/solve kernel/reference kernel/analysis
-            kernel/planar kernel/deform io apps fuzz)
+            kernel/planar kernel/deform io apps fuzz sanitizers)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -8,6 +8,7 @@ when the run wrote one, and the quality table as a spreadsheet.
 """
 
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -166,8 +167,66 @@ def run_hexweb(binary, job_file, out_dir, progress=_log):
     code = proc.wait()
     if code != 0:
         why = next((l for l in reversed(tail) if l.startswith("hexweb:")), tail[-1] if tail else "")
-        kind = "bad input" if code == 2 else "internal failure"
+        # The exit codes of io/README.md "Exit codes"; a negative code is a signal (a crash).
+        kind = {2: "bad input", 3: "could not solve this input"}.get(
+            code, "crashed (signal %d)" % -code if code < 0 else "internal failure")
         raise HexWebError("hexweb run failed (%s, exit code %d): %s" % (kind, code, why))
+
+
+def _is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _read_json(path):
+    """A JSON file hexweb wrote; a damaged one (truncated, hand-edited) is a HexWebError naming
+    the file, never a Python traceback in the user's report view."""
+    try:
+        with open(path, "rb") as f:
+            return json.loads(f.read().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError) as e:
+        raise HexWebError("%s: cannot be read: %s" % (path, e))
+
+
+def read_web(path):
+    """web.json (hexweb-web/1), checked before anything is added to the document: "vertices" a
+    list of [x, y, z] finite numbers, every polyline with "family" 1..3, an integer "index" and
+    "vertices" ids in range. Raises HexWebError naming the file and the field."""
+    web = _read_json(path)
+
+    def bad(field, what):
+        raise HexWebError("%s: %s must be %s" % (path, field, what))
+
+    if not isinstance(web, dict):
+        bad("the file", "a JSON object")
+    if web.get("format") != "hexweb-web/1":
+        bad("\"format\"", "\"hexweb-web/1\"")
+    if web.get("units", "m") not in MM_PER_UNIT:
+        bad("\"units\"", "one of " + ", ".join(sorted(MM_PER_UNIT)))
+    vertices = web.get("vertices")
+    if not isinstance(vertices, list) or not vertices:
+        bad("\"vertices\"", "a non-empty list")
+    for k, v in enumerate(vertices):
+        if not (isinstance(v, list) and len(v) == 3 and all(_is_number(c) for c in v)):
+            bad("vertices[%d]" % k, "[x, y, z] with finite numbers")
+    polylines = web.get("polylines")
+    if not isinstance(polylines, list):
+        bad("\"polylines\"", "a list")
+    for k, pl in enumerate(polylines):
+        if not isinstance(pl, dict):
+            bad("polylines[%d]" % k, "an object")
+        if pl.get("family") not in (1, 2, 3) or isinstance(pl.get("family"), bool):
+            bad("polylines[%d].family" % k, "1, 2 or 3")
+        if not isinstance(pl.get("index"), int) or isinstance(pl.get("index"), bool):
+            bad("polylines[%d].index" % k, "an integer")
+        ids = pl.get("vertices")
+        if not isinstance(ids, list) or not all(
+                isinstance(i, int) and not isinstance(i, bool) and 0 <= i < len(vertices)
+                for i in ids):
+            bad("polylines[%d].vertices" % k, "a list of vertex ids below %d" % len(vertices))
+        props = pl.get("properties", [])
+        if not (isinstance(props, list) and all(isinstance(x, str) for x in props)):
+            bad("polylines[%d].properties" % k, "a list of strings")
+    return web
 
 
 def _group(doc, parent, name, label):
@@ -188,9 +247,21 @@ def _member_name(pl):
 def import_result(doc, out_dir, label="HexWeb", bspline=False):
     """Imports web.json (members: the result, trimmed to the boundary curve when the job trims;
     web-untrimmed.json is not imported), web.step (ribs, nodes) and quality.json of `out_dir` into a
-    new group of `doc`; returns the group."""
-    with open(os.path.join(out_dir, "web.json")) as f:
-        web = json.load(f)
+    new group of `doc`; returns the group. Every file is read and checked first: a damaged one
+    raises HexWebError naming it, and nothing is added to the document."""
+    web = read_web(os.path.join(out_dir, "web.json"))
+    step = os.path.join(out_dir, "web.step")
+    step_shape = None
+    if os.path.isfile(step):
+        try:
+            step_shape = Part.read(step)  # FreeCAD reads STEP in millimetres
+        except Exception as e:  # Part.OCCError, or FreeCAD's Base.FreeCADError
+            raise HexWebError("%s: cannot be read: %s" % (step, e))
+        if step_shape.isNull() or not (step_shape.Faces or step_shape.Edges):
+            raise HexWebError("%s: holds no shape (a damaged file?)" % step)
+    qfile = os.path.join(out_dir, "quality.json")
+    quality_rows = _quality_rows(qfile) if os.path.isfile(qfile) else None
+
     scale = MM_PER_UNIT.get(web.get("units", "m"), 1000.0)
     pts = [FreeCAD.Vector(*(scale * c for c in v)) for v in web["vertices"]]
     top = _group(doc, None, "HexWeb", label)
@@ -221,10 +292,8 @@ def import_result(doc, out_dir, label="HexWeb", bspline=False):
             obj.ViewObject.LineWidth = 2.0
         families[pl["family"]].addObject(obj)
 
-    step = os.path.join(out_dir, "web.step")
-    if os.path.isfile(step):
-        shape = Part.read(step)  # FreeCAD reads STEP in millimetres
-        solids = shape.Solids or []
+    if step_shape is not None:
+        solids = step_shape.Solids or []
         parts = _group(doc, top, "HexWebParts", "Ribs and nodes")
         if solids:
             for k, s in enumerate(solids):
@@ -234,30 +303,42 @@ def import_result(doc, out_dir, label="HexWeb", bspline=False):
                 parts.addObject(o)
         else:
             o = doc.addObject("Part::Feature", "WebStep")
-            o.Shape = shape
+            o.Shape = step_shape
             o.Label = "web.step"
             parts.addObject(o)
 
-    qfile = os.path.join(out_dir, "quality.json")
-    if os.path.isfile(qfile):
-        with open(qfile) as f:
-            quality = json.load(f)
+    if quality_rows is not None:
         sheet = doc.addObject("Spreadsheet::Sheet", "Quality")
         sheet.Label = "Quality"
-        rows = [("figure", "relative", "absolute")]
-        for name, fig in sorted(quality.get("figures", {}).items()):
-            if fig is not None:
-                rows.append((name, "%.4g" % fig["relative"], "%.4g" % fig["absolute"]))
-        solver = quality.get("solver", {})
-        rows.append(("iterations", str(solver.get("iterations", "")), ""))
-        rows.append(("termination", str(solver.get("termination", "")), ""))
-        rows.append(("vertices", str(quality.get("vertices", "")), ""))
-        for r, row in enumerate(rows, start=1):
+        for r, row in enumerate(quality_rows, start=1):
             for c, text in enumerate(row):
                 sheet.set("%s%d" % ("ABC"[c], r), "'" + text if text else "")
         top.addObject(sheet)
     doc.recompute()
     return top
+
+
+def _quality_rows(qfile):
+    """The rows of the quality spreadsheet from quality.json, checked."""
+    quality = _read_json(qfile)
+    if not isinstance(quality, dict) or not isinstance(quality.get("figures", {}), dict):
+        raise HexWebError("%s: \"figures\" must be an object" % qfile)
+    rows = [("figure", "relative", "absolute")]
+    for name, fig in sorted(quality.get("figures", {}).items()):
+        if fig is None:
+            continue
+        if not (isinstance(fig, dict) and _is_number(fig.get("relative"))
+                and _is_number(fig.get("absolute"))):
+            raise HexWebError("%s: figures.%s must have numbers \"relative\" and \"absolute\""
+                              % (qfile, name))
+        rows.append((name, "%.4g" % fig["relative"], "%.4g" % fig["absolute"]))
+    solver = quality.get("solver", {})
+    if not isinstance(solver, dict):
+        raise HexWebError("%s: \"solver\" must be an object" % qfile)
+    rows.append(("iterations", str(solver.get("iterations", "")), ""))
+    rows.append(("termination", str(solver.get("termination", "")), ""))
+    rows.append(("vertices", str(quality.get("vertices", "")), ""))
+    return rows
 
 
 def run_on_document(doc=None, object_name=None, options=None, binary=None, work_dir=None,

@@ -19,6 +19,11 @@ void printFigures(const analysis::QualityReport& q) {
     if (f->applies())
       std::fprintf(stderr, "  %-13s relative %.4g  absolute %.4g\n", f->name.c_str(),
                    *f->relative(), *f->overall);
+  // Not a Fig. 11 column, but the figure a congruence job asks for.
+  if (q.congruence.applies())
+    std::fprintf(stderr, "  %-13s relative %.4g  absolute %.4g%s\n", "congruence",
+                 *q.congruence.relative(), *q.congruence.overall,
+                 q.congruenceDegenerateMaster ? "  (an \"each-other\" master degenerated)" : "");
 }
 
 }  // namespace

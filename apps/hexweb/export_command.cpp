@@ -45,6 +45,14 @@ int runExportCommand(const std::filesystem::path& web, const std::filesystem::pa
                  "(max strip straightness error %.3g) in %.2f s -> %s: %s\n",
                  s.members, s.ribs, s.strips, s.nodes, s.sheets, s.maxStraightnessError, s.seconds,
                  out.dir().string().c_str(), files.c_str());
+    if (s.repetition)
+      std::fprintf(stderr,
+                   "hexweb export: repetition classes within %g %s%s: %zu member classes for %d "
+                   "members, %zu rib classes for %d ribs (%.3f s)\n",
+                   s.repetition->tolerance, s.repetition->units.c_str(),
+                   s.repetition->mirror ? " (mirror images alike)" : "",
+                   s.repetition->members.classes.size(), s.members,
+                   s.repetition->ribs.classes.size(), s.ribs, s.repetition->seconds);
   }
   return 0;
 }

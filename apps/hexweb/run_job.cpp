@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "io/cad/export.h"
+#include "io/curve_file.h"
 #include "io/output_dir.h"
 #include "io/planar_file.h"
 #include "io/reference_io.h"
@@ -20,11 +21,15 @@
 #include "io/web_io.h"
 #include "kernel/lattice/footprint.h"
 #include "kernel/lattice/multilevel.h"
+#include "kernel/lattice/plane_fit.h"
 #include "kernel/planar/plane_web.h"
+#include "kernel/reference/rigid_fit.h"
 #include "kernel/terms/boundary.h"
 #include "kernel/terms/circular.h"
+#include "kernel/terms/congruent.h"
 #include "kernel/terms/fairing.h"
 #include "kernel/terms/geodesic.h"
+#include "kernel/terms/local_planar.h"
 #include "kernel/terms/planar.h"
 #include "kernel/terms/proximity.h"
 
@@ -221,6 +226,18 @@ LoadedJob loadJob(const std::filesystem::path& jobFile) {
     lj.boundary =
         std::make_unique<reference::BoundaryCurve>(io::readBoundary(job.reference.boundaryFile));
   }
+  // Master curves of congruent properties; a bad curve file names the job's field too.
+  lj.congruenceCurves.resize(job.properties.size());
+  for (size_t k = 0; k < job.properties.size(); ++k) {
+    const auto& p = job.properties[k];
+    if (p.property != "congruent" || p.curveEachOther) continue;
+    try {
+      lj.congruenceCurves[k] =
+          std::make_shared<const reference::BoundaryCurve>(io::readMasterCurve(p.curveFile));
+    } catch (const io::InputError& e) {
+      inputError(job, "properties[" + std::to_string(k) + "].curve", e.what());
+    }
+  }
   lj.loadSeconds = since(t0);
   return lj;
 }
@@ -325,12 +342,20 @@ analysis::QualityRequest qualityRequest(const LoadedJob& lj) {
   for (const auto& c : lj.boundaryLoops) q.boundaryCurves.push_back(&c);
   q.proximityReferenceToWeb =
       lj.job.proximity.enabled && lj.job.proximity.mode == "reference-to-web";
+  for (size_t k = 0; k < lj.job.properties.size(); ++k) {
+    const auto& p = lj.job.properties[k];
+    if (p.property == "congruent")
+      q.congruence.push_back(
+          {p.family, p.every, p.offset,
+           k < lj.congruenceCurves.size() ? lj.congruenceCurves[k].get() : nullptr});
+  }
   return q;
 }
 
 analysis::DofCount dofOf(const io::JobSpec& job, const lattice::Lattice& L) {
   std::vector<analysis::PropertyRequest> props;
-  for (const auto& p : job.properties) props.push_back({p.family, p.property, p.every, p.offset});
+  for (const auto& p : job.properties)
+    props.push_back({p.family, p.property, p.every, p.offset, p.form, p.curveEachOther});
   return analysis::countDof(L, props);
 }
 
@@ -346,7 +371,10 @@ analysis::QualityRequest withoutDistances(analysis::QualityRequest q) {
 }
 
 size_t minVerticesFor(const std::string& property) {
-  return property == "horizontal" ? 2 : property == "circular" || property == "planar" ? 4 : 3;
+  return property == "horizontal"                         ? 2
+         : property == "circular" || property == "planar" ? 4
+         : property == "congruent"                        ? reference::kCongruentMinVertices
+                                                          : 3;  // geodesic
 }
 
 // Every property selects polylines it can apply to on the job's lattice (io::InputError if not).
@@ -366,18 +394,25 @@ void checkSelections(const io::JobSpec& job, const lattice::Lattice& L) {
                              [&](int v) { return L.isInterior(v); });
         }))
       inputError(job, field, "the selected polylines have no interior vertex");
+    if (p.property == "congruent" && p.curveEachOther && pls.size() < 2)
+      inputError(job, field,
+                 "\"curve\": \"each-other\" needs at least 2 selected polylines (of at least 3 "
+                 "vertices), this lattice has " +
+                     std::to_string(pls.size()));
   }
 }
 
 // The default stopping rule (solver.stop "figures"): the solve ends when the figures stop
 // improving, not at an iteration count. After every accepted iteration the figures of what the
-// job asks for (κg, planarity, circularity, proximity, boundary; relative) are measured. One
+// job asks for (κg, planarity, circularity, proximity, boundary, congruence; relative) are
+// measured. One
 // still improves while the best of the last kStallPatience iterations is below (1 − kFigureGain)
 // of the best before them and that best is above the figure's floor, a resolution no
 // fabrication sees and at least 5 times below the paper's tightest figure in Fig. 11: κg·D =
 // 0.01 (a radius of 100 diagonals), 1e-5 of the diagonal for planarity and circularity (0.45 mm
-// on a 45 m web), 2e-5 for distances. Fairness is not watched: it is the balance the weights
-// set, not a goal. Once nothing improves, the solve stops.
+// on a 45 m web), 2e-5 for distances, 1e-5 for congruence (the 1e-4 a congruent model is
+// asked to meet, with margin). Fairness is not watched: it is the balance the weights set, not
+// a goal. Once nothing improves, the solve stops.
 constexpr int kStallPatience = 3;
 constexpr double kFigureGain = 0.10;  // over kStallPatience iterations
 
@@ -394,7 +429,7 @@ class FigureStall {
     history_.push_back(std::move(f));
     const size_t n = history_.size(), window = static_cast<size_t>(patience_);
     if (n <= window) return false;
-    static constexpr double kFloor[] = {1e-2, 1e-5, 1e-5, 2e-5, 2e-5};
+    static constexpr double kFloor[] = {1e-2, 1e-5, 1e-5, 2e-5, 2e-5, 1e-5};
     for (size_t k = 0; k < history_.back().size(); ++k) {
       double before = std::numeric_limits<double>::infinity(), recent = before;
       for (size_t t = 0; t < n; ++t) {
@@ -411,8 +446,8 @@ class FigureStall {
   }
 
  private:
-  static std::array<const analysis::Figure*, 5> watched(const analysis::QualityReport& q) {
-    return {&q.kappaG, &q.planarity, &q.circularity, &q.proximity, &q.boundary};
+  static std::array<const analysis::Figure*, 6> watched(const analysis::QualityReport& q) {
+    return {&q.kappaG, &q.planarity, &q.circularity, &q.proximity, &q.boundary, &q.congruence};
   }
   int patience_;
   std::vector<std::vector<double>> history_;  // per iterate, the watched figures
@@ -430,6 +465,7 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   // The figures the level's checks read (targets, the stopping rule), without the Fig. 4 test.
   analysis::QualityRequest qreq = qualityRequest(lj);
   qreq.measureTriviality = false;
+  for (auto& c : qreq.congruence) c.indexScale = indexScale;  // as selected() and the tags
   const analysis::QualityRequest cheap = withoutDistances(qreq);
   // Scales and the shape figures; the distance figures (closest points of many samples) only
   // where a target check needs them.
@@ -457,6 +493,8 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   solve::Problem problem(web.V);
   std::vector<FitOwner<terms::PlanarTerm>> planeOwners;
   std::vector<FitOwner<terms::CircularTerm>> circleOwners;
+  // planar "form": "local" (f̃_planar, no auxiliary planes): their PCA planes go into web.info.
+  std::vector<FitOwner<terms::LocalPlanarTerm>> localPlanarOwners;
   // All three families geodesic on every polyline: the simplified f_geod^all (Sec. 3.2).
   std::array<const io::PropertySpec*, 3> geodesicAll = {nullptr, nullptr, nullptr};
   for (const auto& p : job.properties)
@@ -486,6 +524,19 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
       auto term = std::make_unique<terms::CircularTerm>(problem, pls, scale, label);
       term->setNormalizedWeight(p.weight);
       circleOwners.push_back({p.family, pls, term.get()});
+      problem.addTerm(std::move(term));
+    } else if (p.property == "congruent") {
+      // "each-other" on a coarse level with one polyline left: the property waits.
+      const reference::BoundaryCurve* curve =
+          k < lj.congruenceCurves.size() ? lj.congruenceCurves[k].get() : nullptr;
+      if (!curve && pls.size() < 2) continue;
+      auto term = std::make_unique<terms::CongruentTerm>(problem, pls, curve, scale, label);
+      term->setNormalizedWeight(p.weight);
+      problem.addTerm(std::move(term));
+    } else if (p.property == "planar" && p.form == "local") {
+      auto term = std::make_unique<terms::LocalPlanarTerm>(pls, scale, label + " local");
+      term->setNormalizedWeight(p.weight);
+      localPlanarOwners.push_back({p.family, pls, term.get()});
       problem.addTerm(std::move(term));
     } else {
       auto term =
@@ -637,6 +688,14 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
               [&](const terms::CircularTerm& t, int k, lattice::PolylineInfo& i) {
                 i.circle = t.circle(k, x);
               });
+    // The local form has no plane variables: the PCA plane of each polyline is its fit.
+    for (const auto& o : localPlanarOwners)
+      for (const lattice::Polyline* pl : o.polylines) {
+        std::vector<Eigen::Vector3d> pts;
+        for (int v : pl->vertices) pts.push_back(web.V.row(v).transpose());
+        web.info[o.family - 1][static_cast<size_t>(pl - L.polylines(o.family).data())].plane =
+            lattice::fitPlane(pts);
+      }
   }
   return summary;
 }
@@ -774,11 +833,12 @@ void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesys
   const lattice::Web& web = r.trimmed ? r.trimmedWeb : r.web;
   const analysis::QualityReport& q = r.trimmed ? r.trimmedQuality : r.quality;
   const analysis::QualityReport* untrimmed = r.trimmed ? &r.quality : nullptr;
+  std::optional<io::cad::Repetition> repetition;  // classes of the exported parts, if asked
   if (lj.job.exportSpec.present) {
     // Fabrication data (web.step, web.igs, layout, cut list, nodes) from the job's export block.
     const io::cad::ExportOptions options = io::cad::parseExportOptions(
         nlohmann::json::parse(lj.job.exportSpec.block), lj.job.file.string());
-    io::cad::addExportFiles(web, options, out);
+    repetition = io::cad::addExportFiles(web, options, out).repetition;
   }
   out.add("web.json", io::webToJson(web));
   out.add("web.obj", io::webToObj(web));
@@ -790,10 +850,13 @@ void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesys
     out.add("quality-untrimmed.json", io::qualityToJson(r.quality, &r.initialQuality, &r.summary,
                                                         &r.dof, lj.job.name + " (untrimmed)"));
   }
-  out.add("report.html", io::reportHtml(web, q, lj.surface.get(), lj.boundary.get(), lj.job.name,
-                                        r.trimmed ? &r.web : nullptr));
-  out.add("report.md", io::reportMarkdown(q, &r.initialQuality, &r.summary, &r.dof, lj.job.name,
-                                          lj.job.file.filename().string(), untrimmed));
+  out.add("report.html",
+          io::reportHtml(web, q, lj.surface.get(), lj.boundary.get(), lj.job.name,
+                         r.trimmed ? &r.web : nullptr, repetition ? &*repetition : nullptr));
+  std::string md = io::reportMarkdown(q, &r.initialQuality, &r.summary, &r.dof, lj.job.name,
+                                      lj.job.file.filename().string(), untrimmed);
+  if (repetition) md += io::cad::repetitionMarkdown(*repetition);
+  out.add("report.md", md);
   out.commit();
 }
 

@@ -24,6 +24,9 @@ struct LoadedJob {
   // "surface-boundary" of a reference with several boundary loops (a cylinder's two rims): all
   // of them (`boundary` is the first). Empty otherwise.
   std::vector<reference::BoundaryCurve> boundaryLoops;
+  // Per job.properties entry: the master curve of a "congruent" property with a curve file
+  // (io::readMasterCurve); null elsewhere ("each-other" included).
+  std::vector<std::shared_ptr<const reference::BoundaryCurve>> congruenceCurves;
   double loadSeconds = 0.0;
 };
 

@@ -559,6 +559,20 @@ int runSweep(const fs::path& sweepFile, const fs::path& outDir, int jobs, const 
   };
   std::vector<Running> running;
   std::vector<bool> slotBusy(static_cast<size_t>(jobs), false);
+  // Test hook (tests/apps/variants/variants_test.cpp, RerunAfterInterruptionSkipsFinishedVariants):
+  // HEXWEB_TEST_PAUSE_AFTER_VARIANTS=N starts at most N variants in this run and, once they have
+  // finished, waits for SIGINT/SIGTERM instead of starting more, so an interrupt test knows
+  // exactly how many variants finished without racing the clock. Unset: no effect.
+  size_t startLimit = todo.size();
+  if (const char* pause = std::getenv("HEXWEB_TEST_PAUSE_AFTER_VARIANTS"); pause && *pause) {
+    char* end = nullptr;
+    const long n = std::strtol(pause, &end, 10);
+    if (*end != '\0' || n < 0)
+      throw io::InputError(std::string("HEXWEB_TEST_PAUSE_AFTER_VARIANTS=") + pause +
+                           ": expected a count >= 0");
+    startLimit = std::min(startLimit, static_cast<size_t>(n));
+  }
+  bool paused = false;
   const std::vector<int> cpus = allowedCpus();
   const Clock::time_point t0 = Clock::now();
   double sumTimes = 0.0;
@@ -602,7 +616,7 @@ int runSweep(const fs::path& sweepFile, const fs::path& outDir, int jobs, const 
         running.clear();
         break;
       }
-      while (running.size() < static_cast<size_t>(jobs) && next < todo.size()) {
+      while (running.size() < static_cast<size_t>(jobs) && next < startLimit) {
         const io::SweepVariant& v = sweep.variants[todo[next++]];
         const fs::path vdir = outDir / v.id;
         fs::remove_all(vdir, ec);
@@ -645,6 +659,13 @@ int runSweep(const fs::path& sweepFile, const fs::path& outDir, int jobs, const 
         char buf[64];
         std::snprintf(buf, sizeof buf, " %.1f s", secs);
         report(v.id + (ok ? " ok" : " FAILED: " + rec["message"].get<std::string>()) + buf);
+      }
+      if (next == startLimit && next < todo.size() && running.empty() && !paused) {
+        paused = true;  // the test hook above: announce it, then only wait for the signal
+        std::fprintf(stderr,
+                     "hexweb variants: paused after %zu variants "
+                     "(HEXWEB_TEST_PAUSE_AFTER_VARIANTS)\n",
+                     next);
       }
       if (!reaped) {
         std::this_thread::sleep_for(std::chrono::milliseconds(40));

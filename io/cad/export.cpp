@@ -12,6 +12,7 @@
 #include <Interface_Static.hxx>
 #include <STEPCAFControl_Writer.hxx>
 #include <STEPControl_Controller.hxx>
+#include <Standard_Failure.hxx>
 #include <TDF_Label.hxx>
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
@@ -58,14 +59,6 @@ class StaticSettings {
   std::vector<std::pair<std::string, std::string>> old_;
 };
 
-double metresPerUnit(const std::string& u) {
-  if (u == "mm") return 1e-3;
-  if (u == "cm") return 1e-2;
-  if (u == "in") return 0.0254;
-  if (u == "ft") return 0.3048;
-  return 1.0;
-}
-
 std::string stepUnit(const std::string& u) {
   if (u == "mm") return "MM";
   if (u == "cm") return "CM";
@@ -96,8 +89,16 @@ class Document {
     colors_ = XCAFDoc_DocumentTool::ColorTool(doc_->Main());
     XCAFDoc_DocumentTool::SetLengthUnit(doc_, metresPerUnit(units));
   }
+  // Closed through the application: doc_->Close() alone leaves the document registered with
+  // XCAFApp_Application (and its shapes alive) until the process ends, which a long-lived
+  // process exporting many webs would feel (found by LeakSanitizer, issue 12).
   ~Document() {
-    if (!doc_.IsNull() && doc_->CanClose() == CDM_CCS_OK) doc_->Close();
+    if (doc_.IsNull()) return;
+    try {
+      XCAFApp_Application::GetApplication()->Close(doc_);
+    } catch (const Standard_Failure&) {
+      // nothing to do in a destructor; the document stays registered
+    }
   }
   TDF_Label assembly(const std::string& name, const TDF_Label* parent) {
     const TDF_Label a = shapes_->NewShape();
@@ -199,6 +200,7 @@ CadExport buildExport(const lattice::Web& web, const ExportOptions& options) {
     for (const Strip& s : cad.strips) cad.layoutItems.push_back({s.name, s.developed, 0.0, -1});
     cad.layout = packLayout(cad.layoutItems, options.sheet, options.file);
   }
+  if (options.repetition) cad.repetition = classifyRepetition(cad, *options.repetition);
   return cad;
 }
 
@@ -266,7 +268,13 @@ std::string cutlistCsv(const CadExport& cad) {
   std::ostringstream o;
   o << "member,family,index,part,property,kind,closed,length,developed_length,"
        "plane_nx,plane_ny,plane_nz,plane_d,circle_cx,circle_cy,circle_cz,circle_ax,circle_ay,"
-       "circle_az,circle_r,plane_deviation,max_kappa_g,rib_area,strip_straightness,nodes\n";
+       "circle_az,circle_r,plane_deviation,max_kappa_g,rib_area,strip_straightness,";
+  // Repetition classes (before nodes, which stays the last column).
+  const Repetition* rep = cad.repetition ? &*cad.repetition : nullptr;
+  std::vector<int> ribIndex(cad.set.members.size(), -1);
+  for (size_t k = 0; k < cad.ribs.size(); ++k) ribIndex[cad.ribs[k].member] = static_cast<int>(k);
+  if (rep) o << "class,class_deviation,rib_class,rib_class_deviation,";
+  o << "nodes\n";
   for (size_t i = 0; i < cad.set.members.size(); ++i) {
     const Member& m = cad.set.members[i];
     std::string props;
@@ -297,6 +305,16 @@ std::string cutlistCsv(const CadExport& cad) {
     o << num(m.planeDeviation, 6) << "," << (m.maxKappaG >= 0 ? num(m.maxKappaG, 6) : "") << ","
       << (ribOf[i] ? num(ribOf[i]->area, 9) : "") << ","
       << (stripOf[i] ? num(stripOf[i]->straightnessError, 6) : "") << ",";
+    if (rep) {
+      o << rep->members.classes[rep->members.classOf[i]].name << ","
+        << num(rep->members.deviation[i], 6) << ",";
+      const int rb = ribIndex[i];
+      if (rb >= 0)
+        o << rep->ribs.classes[rep->ribs.classOf[rb]].name << "," << num(rep->ribs.deviation[rb], 6)
+          << ",";
+      else
+        o << ",,";
+    }
     std::string nodes;
     for (int nd : m.nodes) {
       double station = 0;
@@ -348,6 +366,11 @@ ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& optio
     out.add("nodes.csv", nodesCsv(cad));
     s.files.push_back("cutlist.csv");
     s.files.push_back("nodes.csv");
+  }
+  if (cad.repetition) {
+    out.add("classes.csv", classesCsv(cad, *cad.repetition));
+    s.files.push_back("classes.csv");
+    s.repetition = cad.repetition;
   }
   s.members = static_cast<int>(cad.set.members.size());
   s.ribs = static_cast<int>(cad.ribs.size());

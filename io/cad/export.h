@@ -11,6 +11,7 @@
 #include "io/cad/layout.h"
 #include "io/cad/members.h"
 #include "io/cad/profiles.h"
+#include "io/cad/repetition.h"
 #include "io/output_dir.h"
 #include "kernel/lattice/web.h"
 
@@ -24,7 +25,8 @@ struct CadExport {
   std::vector<Strip> strips;
   std::vector<LayoutItem> layoutItems;  // ribs then strips
   Layout layout;
-  double thickness = 0.0;  // rib material thickness (0 without profiles)
+  double thickness = 0.0;                // rib material thickness (0 without profiles)
+  std::optional<Repetition> repetition;  // with options.repetition: classes of members and ribs
 };
 
 struct ExportSummary {
@@ -35,10 +37,12 @@ struct ExportSummary {
   int sheets = 0;
   double maxStraightnessError = 0.0;  // over the strips
   double seconds = 0.0;
-  std::vector<std::string> files;  // names added to the OutputDir
+  std::vector<std::string> files;        // names added to the OutputDir
+  std::optional<Repetition> repetition;  // the classes, when the options ask for them
 };
 
-// Builds members, nodes, ribs, strips and the layout. Bad options (a depth beyond the
+// Builds members, nodes, ribs, strips, the layout and (options.repetition) the repetition
+// classes. Bad options (a depth beyond the
 // curvature, a sheet smaller than a profile, a tri-hex rule keeping nothing) throw
 // io::InputError naming options.file and the field.
 CadExport buildExport(const lattice::Web& web, const ExportOptions& options);
@@ -55,12 +59,14 @@ void writeWebIges(const CadExport& cad, const std::filesystem::path& path);
 void writeLayoutStep(const CadExport& cad, const std::filesystem::path& path);
 // cutlist.csv: one row per member: member, family, index, part, property, kind, closed,
 // length, developed_length, plane n and d (n·x = d), circle centre/axis/radius,
-// plane_deviation, max_kappa_g, rib_area, strip_straightness, nodes ("id@station;...").
+// plane_deviation, max_kappa_g, rib_area, strip_straightness, [class, class_deviation,
+// rib_class, rib_class_deviation: with repetition classes], nodes ("id@station;...").
 std::string cutlistCsv(const CadExport& cad);
 // nodes.csv: node, vertex, x, y, z, members ("L1(3)@station;...").
 std::string nodesCsv(const CadExport& cad);
 
-// Builds and stages the files `options` asks for into `out` (no commit).
+// Builds and stages the files `options` asks for into `out` (no commit); with
+// options.repetition also classes.csv.
 ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& options, OutputDir& out);
 
 }  // namespace hexweb::io::cad

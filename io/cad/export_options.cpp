@@ -1,6 +1,7 @@
 #include "io/cad/export_options.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "io/json_reader.h"
 #include "kernel/lattice/lattice.h"
@@ -57,6 +58,16 @@ TriHexOptions readTriHex(const JsonNode& node) {
   return t;
 }
 
+RepetitionOptions readRepetition(const JsonNode& node) {
+  RepetitionOptions r;
+  if (node.json().is_boolean()) return r;  // caller handles false
+  if (!node.json().is_object()) node.failValue("true, false or an object {tolerance, mirror}");
+  node.requireObject({"tolerance", "mirror"});
+  if (const auto v = node.find("tolerance")) r.tolerance = positive(*v);
+  if (const auto v = node.find("mirror")) r.mirror = v->toBool();
+  return r;
+}
+
 }  // namespace
 
 bool TriHexOptions::keeps(int family, int index) const {
@@ -69,11 +80,23 @@ bool TriHexOptions::keeps(int family, int index) const {
   return lattice::selectsIndex(index, every, offsets[family - 1]);
 }
 
+double metresPerUnit(const std::string& units) {
+  if (units == "m") return 1.0;
+  if (units == "mm") return 1e-3;
+  if (units == "cm") return 1e-2;
+  if (units == "in") return 0.0254;
+  if (units == "ft") return 0.3048;
+  throw std::invalid_argument("metresPerUnit: unknown unit \"" + units +
+                              "\" (expected m, cm, mm, in or ft)");
+}
+
 ExportOptions ExportOptions::all() {
   ExportOptions o;
   o.step = o.iges = o.layout = o.cutlist = true;
   o.profiles = ProfileOptions{};
   o.strips = StripOptions{};
+  // Not repetition: its class columns would shift cutlist.csv's `nodes` column; it is on only
+  // when an export block asks for it.
   return o;
 }
 
@@ -81,7 +104,8 @@ ExportOptions parseExportOptions(const nlohmann::json& exportBlock,
                                  const std::string& fileForMessages) {
   const JsonNode ex(exportBlock, fileForMessages, "export");
   if (!exportBlock.is_object()) ex.failValue("an object");
-  ex.requireObject({"step", "iges", "layout", "cutlist", "profiles", "strips", "sheet", "trihex"});
+  ex.requireObject(
+      {"step", "iges", "layout", "cutlist", "profiles", "strips", "sheet", "trihex", "repetition"});
   ExportOptions o;
   o.file = fileForMessages;
   if (const auto v = ex.find("step")) o.step = v->toBool();
@@ -111,6 +135,9 @@ ExportOptions parseExportOptions(const nlohmann::json& exportBlock,
   }
   if (const auto th = ex.find("trihex")) {
     if (!(th->json().is_boolean() && !th->json().get<bool>())) o.trihex = readTriHex(*th);
+  }
+  if (const auto rp = ex.find("repetition")) {
+    if (!(rp->json().is_boolean() && !rp->json().get<bool>())) o.repetition = readRepetition(*rp);
   }
   if (o.layout && !o.profiles && !o.strips)
     ex.fail("\"profiles\" or \"strips\" with \"layout\": true (nothing to lay out)", "neither");

@@ -40,6 +40,15 @@ struct TriHexOptions {
   bool keeps(int family, int index) const;
 };
 
+// Repetition classes of the members and ribs (io/cad/repetition.h): cutlist.csv class columns,
+// classes.csv, report.md / report.html of a run.
+struct RepetitionOptions {
+  // Largest point distance after the best rigid fit, absolute in the web's units; absent:
+  // 2 mm in the web's units (0.002 for "m", 2 for "mm").
+  std::optional<double> tolerance;
+  bool mirror = false;  // a member and its mirror image are one class
+};
+
 struct ExportOptions {
   bool step = false;     // web.step
   bool iges = false;     // web.igs
@@ -49,17 +58,23 @@ struct ExportOptions {
   std::optional<StripOptions> strips;      // absent: no strips
   std::optional<TriHexOptions> trihex;     // absent: every polyline is a member
   SheetOptions sheet;
+  std::optional<RepetitionOptions> repetition;  // absent: no repetition classes
   // Where the options came from ("job.json"), for messages about them at export time.
   std::string file = "export options";
 
-  // Everything on, with the documented default profiles and strips (`hexweb export` without a
-  // job).
+  // Every file on, with the documented default profiles and strips (`hexweb export` without a
+  // job or without an export block); repetition stays off (only an export block turns it on).
   static ExportOptions all();
 };
 
+// Metres per unit of a web's `units` (io::knownUnits: "m", "cm", "mm", "in", "ft"). Throws
+// std::invalid_argument naming the unit for any other: an unknown unit is never taken as metres.
+double metresPerUnit(const std::string& units);
+
 // Parses a job's "export" block. Keys: step, iges, layout, cutlist (bools), profiles {depth,
 // thickness}, strips {height}, sheet {width, height, margin}, trihex (true / false / {every,
-// offsets} / {keep: {"1": [...], "2": [...], "3": [...]}}). Throws io::InputError
+// offsets} / {keep: {"1": [...], "2": [...], "3": [...]}}), repetition (true / false /
+// {tolerance, mirror}). Throws io::InputError
 // "FILE: export.profiles.depth: expected > 0, got -1" on the first problem.
 ExportOptions parseExportOptions(const nlohmann::json& exportBlock,
                                  const std::string& fileForMessages);

@@ -105,10 +105,9 @@ void buildArc(Member& m, const std::vector<Eigen::Vector3d>& pts, const lattice:
     for (const auto& p : pts) {
       const gp_Pnt2d q = toPlane(ax, p);
       double t = std::atan2(q.Y(), q.X());
-      if (!a.empty()) {  // unwrap: consecutive vertices are less than half a turn apart
-        while (t < a.back() - kPi) t += 2 * kPi;
-        while (t > a.back() + kPi) t -= 2 * kPi;
-      }
+      // Unwrap: consecutive vertices are less than half a turn apart. One remainder, not a
+      // loop adding turns (which would not end for a far-off or non-finite angle).
+      if (!a.empty()) t = a.back() + std::remainder(t - a.back(), 2 * kPi);
       a.push_back(t);
     }
     return a;

@@ -217,6 +217,7 @@ Rib buildRib(const MemberSet& set, int mi, const ProfileOptions& opt, const std:
     flat = makeFlatFace(rib.side > 0 ? mw.Wire() : TopoDS::Wire(mw.Wire().Reversed()));
   }
   rib.flat = flat;
+  rib.inner = inner;
   gp_Trsf place;
   place.SetDisplacement(gp::XOY(), ax);
   rib.face = TopoDS::Face(BRepBuilderAPI_Transform(flat, place, true).Shape());

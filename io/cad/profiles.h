@@ -23,6 +23,9 @@ struct Rib {
   TopoDS_Face face;    // profile in space, on `plane`
   TopoDS_Shape solid;  // thickness centred on `plane` (a TopoDS_Solid)
   TopoDS_Face flat;    // the same profile in plane coordinates, in the XY plane
+  // The offset edge in plane coordinates, at the parameters of the member's curve2d (the
+  // profile outline is curve2d, inner and the square ends joining them).
+  Handle(Geom2d_Curve) inner;
   double area = 0.0;
   int side = 1;  // +1: the offset lies on the left of the member in plane coordinates
 };

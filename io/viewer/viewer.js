@@ -320,6 +320,9 @@ const figures = D.figures.filter((f) => polylines.some((pl) => pl.values[f.key] 
 const select = $('colorBy');
 select.add(new Option('family', 'family'));
 for (const f of figures) select.add(new Option(f.label, f.key));
+// Repetition classes of the exported members (io/cad/repetition.h), when the run exported them.
+const R = D.repetition;
+if (R) select.add(new Option('repetition class', 'class'));
 const wanted = params.get('color');
 if (wanted && [...select.options].some((o) => o.value === wanted)) select.value = wanted;
 else if (still && figures.length) select.value = figures[0].key;
@@ -333,8 +336,18 @@ const sceneState = {
 };
 window.hexwebScene = sceneState;
 
+// One color per class: hues a golden angle apart (classes in the order of first appearance).
+function classColor(k) {
+  const h = ((k * 137.508) % 360) / 60, s = 0.7, l = k % 2 ? 0.45 : 0.58;
+  const c = (1 - Math.abs(2 * l - 1)) * s, x = c * (1 - Math.abs((h % 2) - 1)), m = l - c / 2;
+  const [r, g, b] = h < 1 ? [c, x, 0] : h < 2 ? [x, c, 0] : h < 3 ? [0, c, x] : h < 4 ? [0, x, c]
+    : h < 5 ? [x, 0, c] : [c, 0, x];
+  return [r + m, g + m, b + m];
+}
+
 function recolor() {
   const mode = select.value;
+  const byClass = mode === 'class' && !!R;
   const fig = figures.find((f) => f.key === mode);
   const anyAsked = fig && polylines.some((pl) => pl.asked.includes(mode));
   askedOnly.disabled = !anyAsked;
@@ -349,6 +362,7 @@ function recolor() {
         }
   const colorOf = (k) => {
     const pl = polylines[k];
+    if (byClass) return pl.class ? classColor(pl.class - 1) : GRAY;
     if (!fig) return D.familyColors[pl.family - 1];
     const v = pl.values[mode];
     if (v == null || !counts(pl)) return GRAY;
@@ -371,14 +385,18 @@ function recolor() {
     for (const k of fam.ids) {
       const pl = polylines[k];
       sceneState.polylines.push({ family: pl.family, index: pl.index, part: pl.part,
-        value: fig ? pl.values[mode] : null, counted: counts(pl), visible: fam.visible,
+        value: fig ? pl.values[mode] : byClass ? pl.class : null, counted: counts(pl),
+        visible: fam.visible,
         color: hex(colorOf(k)) });
     }
   }
   sceneState.mode = mode;
-  sceneState.legend = fig ? { key: mode, label: fig.label, min: 0, max, top: hex(cmap(1)),
-    bottom: hex(cmap(0)) } : { key: 'family', colors: D.familyColors.map(hex) };
-  drawLegend(fig, max);
+  sceneState.legend = byClass ? { key: 'class', classes: R.memberClasses.length,
+    members: R.members, colors: R.memberClasses.map((c, k) => hex(classColor(k))) }
+    : fig ? { key: mode, label: fig.label, min: 0, max, top: hex(cmap(1)),
+      bottom: hex(cmap(0)) } : { key: 'family', colors: D.familyColors.map(hex) };
+  if (byClass) drawClassLegend();
+  else drawLegend(fig, max);
   render();
 }
 
@@ -387,6 +405,18 @@ function fmt(v) {
   if (v === 0) return '0';
   const a = Math.abs(v);
   return a < 1e-3 || a >= 1e5 ? v.toExponential(2) : v.toPrecision(3);
+}
+
+function drawClassLegend() {
+  const order = R.memberClasses.map((c, k) => k).sort((a, b) =>
+    R.memberClasses[b].count - R.memberClasses[a].count || a - b);
+  const shown = order.slice(0, 12);
+  $('legend').innerHTML = `<b>Repetition classes</b><div>${R.memberClasses.length} classes for
+    ${R.members} members${R.ribs ? `, ${R.ribClasses.length} for ${R.ribs} ribs` : ''}
+    (tolerance ${fmt(R.tolerance)}${D.units ? ' ' + D.units : ''}${R.mirror ? ', mirror images alike' : ''})</div>`
+    + shown.map((k) => `<div><span class="swatch" style="background:${hex(classColor(k))}"></span>
+    ${R.memberClasses[k].name} × ${R.memberClasses[k].count}</div>`).join('')
+    + (order.length > shown.length ? `<div>… ${order.length - shown.length} more</div>` : '');
 }
 
 function drawLegend(fig, max) {
@@ -460,11 +490,13 @@ function selectPolyline(k) {
     fit: pl.plane ? 'plane' : pl.circle ? 'circle' : null, objects: selectionObjects.length };
   const rows = figures.map((f) => `<tr><td>${f.label}</td><td>${fmt(pl.values[f.key])}</td>
     <td>${fmt(pl.values[f.key] != null ? pl.values[f.key] * f.scale : null)}</td></tr>`).join('');
+  const classText = R ? `<br>class: ${pl.class ? R.memberClasses[pl.class - 1].name : '–'}${
+    pl.ribClass ? `, rib ${R.ribClasses[pl.ribClass - 1].name}` : ''}` : '';
   const fitText = pl.plane ? `plane n=(${pl.plane.slice(0, 3).map(fmt)}), d=${fmt(pl.plane[3])}`
     : pl.circle ? `circle c=(${pl.circle.slice(0, 3).map(fmt)}), r=${fmt(pl.circle[6])}` : 'no fit';
   $('selection').innerHTML = `<b>L${pl.family}(${pl.index})${pl.part ? ' part ' + pl.part : ''}</b>,
     ${pl.vertices.length} vertices${pl.closed ? ', closed' : ''}<br>asked: ${pl.properties.join(', ') || '–'}
-    <br>${fitText}<table><tr><th></th><th>abs.</th><th>rel.</th></tr>${rows}</table>
+    ${classText}<br>${fitText}<table><tr><th></th><th>abs.</th><th>rel.</th></tr>${rows}</table>
     <button id="unselect">clear</button>`;
   $('unselect').onclick = () => {
     clearSelection();

@@ -11,8 +11,10 @@ namespace hexweb::analysis {
 
 struct PropertyRequest {
   int family = 1;
-  std::string property;  // planar, horizontal, vertical, geodesic, circular
+  std::string property;  // planar, horizontal, vertical, geodesic, circular, congruent
   int every = 1, offset = 0;
+  std::string form = "plane";  // planar: "plane" (f_planar) or "local" (f̃_planar)
+  bool eachOther = false;      // congruent: to each other (the first polyline is the master)
 };
 
 struct DofCount {
@@ -27,9 +29,14 @@ struct DofCount {
   long remaining() const { return variables - conditions(); }
 };
 
-// Conditions per property: planar n-3 per polyline with n > 3 (C_planar), vertical n-2,
-// horizontal n-1, circular 2(n-3) per polyline with n > 3, geodesic one per interior vertex
-// of the family (C_geod). With all three families geodesic, the count uses C_geod per family.
+// Conditions per property: planar n-3 per polyline with n > 3 (C_planar; the local form f̃_planar
+// too: its n-3 quadruples of an open polyline, and a closed polyline's n quadruples are n-3
+// independent conditions), vertical n-2, horizontal n-1, circular 2(n-3) per polyline with
+// n > 3, geodesic one per interior vertex of the family (C_geod), congruent 2n - 6 per polyline
+// with n > 3 (Sec. 3.3: 2n conditions dist(Rv + t, C) = 0 on the 3n + 6 unknowns, the 6 of the
+// rigid motion counted against them as C_planar counts a plane's 3; "each-other": the first
+// selected polyline is the master and imposes none). With all three families geodesic, the
+// count uses C_geod per family.
 DofCount countDof(const lattice::Lattice& L, const std::vector<PropertyRequest>& props);
 
 }  // namespace hexweb::analysis

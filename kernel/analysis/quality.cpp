@@ -12,6 +12,7 @@
 
 #include "kernel/lattice/plane_fit.h"
 #include "kernel/planar/plane_web.h"
+#include "kernel/reference/rigid_fit.h"
 
 namespace hexweb::analysis {
 
@@ -172,6 +173,55 @@ double circularityOf(const std::vector<Eigen::Vector3d>& points) {
   return std::min(m, line);
 }
 
+namespace {
+
+// Each polyline asked to be congruent: its largest distance to C after the best rigid fit. The
+// same polylines CongruentTerm optimizes: index·indexScale selected by (every, offset), at least
+// reference::kCongruentMinVertices vertices; "each other": the first of them is the master. A
+// degenerate master (coincident or non-finite points) is reported as such, its polylines
+// unmeasured.
+void measureCongruence(const lattice::Web& web, const QualityRequest& request, QualityReport& q) {
+  for (const auto& c : request.congruence) {
+    const int r = c.family;
+    if (r < 1 || r > 3) continue;
+    const auto& pls = web.lattice.polylines(r);
+    const auto& info = web.info[r - 1];
+    std::optional<reference::BoundaryCurve> master;
+    bool degenerate = false;
+    for (size_t k = 0; k < pls.size() && k < info.size(); ++k) {
+      const lattice::Polyline& pl = pls[k];
+      if (!has(info[k], "congruent") ||
+          !lattice::selectsIndex(pl.index * c.indexScale, c.every, c.offset) ||
+          !reference::congruentEligible(pl.vertices.size()))
+        continue;
+      const auto pts = pointsOf(pl, web.V);
+      CongruenceDeviation d{r, pl.index, pl.part, static_cast<int>(pts.size()), 0.0, false};
+      if (!c.curve && !master && !degenerate) {
+        d.master = true;
+        try {
+          master.emplace(pts, pl.closed);
+        } catch (const std::invalid_argument&) {
+          degenerate = true;
+          d.degenerate = true;
+          q.congruenceDegenerateMaster = true;
+        }
+      } else if (degenerate) {
+        continue;  // nothing to measure against
+      } else {
+        d.deviation = reference::fitRigidToCurve(pts, c.curve ? *c.curve : *master).maxDeviation;
+      }
+      if (!d.degenerate) raise(q.congruence, r - 1, d.deviation);
+      q.congruenceDeviations.push_back(d);
+    }
+  }
+  std::stable_sort(q.congruenceDeviations.begin(), q.congruenceDeviations.end(),
+                   [](const CongruenceDeviation& a, const CongruenceDeviation& b) {
+                     return a.deviation > b.deviation;
+                   });
+}
+
+}  // namespace
+
 QualityReport measureQuality(const lattice::Web& web, const QualityRequest& request) {
   QualityReport q;
   const lattice::Lattice& L = web.lattice;
@@ -189,8 +239,9 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
   q.fairnessIII.name = "fairness_iii";
   q.proximity.name = "proximity";
   q.boundary.name = "boundary";
-  for (Figure* f :
-       {&q.planarity, &q.circularity, &q.fairnessII, &q.fairnessIII, &q.proximity, &q.boundary})
+  q.congruence.name = "congruence";
+  for (Figure* f : {&q.planarity, &q.circularity, &q.fairnessII, &q.fairnessIII, &q.proximity,
+                    &q.boundary, &q.congruence})
     f->scale = 1.0 / D;
 
   double edgeSum = 0.0;
@@ -232,6 +283,7 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
     }
   }
   q.meanEdge = edgeCount ? edgeSum / static_cast<double>(edgeCount) : 0.0;
+  measureCongruence(web, request, q);
   if (request.measureTriviality) q.triviality = planar::trivialityTest(web, request.triviality);
 
   // The web's triangles, for distances to the web surface.

@@ -24,6 +24,19 @@ struct Figure {
   bool applies() const { return overall.has_value(); }
 };
 
+// Congruence (paper Sec. 3.3, remark after Example 7): one polyline's largest deviation from its
+// master curve C after the best rigid fit (reference::fitRigidToCurve from scratch, independent
+// of the optimizer's motions), absolute (job units).
+struct CongruenceDeviation {
+  int family = 1, index = 0, part = 0;
+  int vertices = 0;
+  double deviation = 0.0;
+  bool master = false;  // "each other": the master polyline itself (deviation 0)
+  // "each other": the master's points are coincident or not finite (no curve; the other
+  // polylines of that property are not measured).
+  bool degenerate = false;
+};
+
 struct QualityReport {
   int numVertices = 0;
   int numTriangles = 0;
@@ -41,6 +54,13 @@ struct QualityReport {
   // The Fig. 4 triviality test (kernel/planar/triviality.h), where it applies: planes of at
   // least two families. Not a Fig. 11 column: it judges the web, not how well it was solved.
   std::optional<planar::TrivialityReport> triviality;
+  // Congruence to a master curve: the max over the polylines of CongruenceDeviation::deviation
+  // per family and overall, and every polyline's deviation, worst first. Not a Fig. 11 column
+  // (so not among figures()); quality.json "congruence", report.md names the worst polylines.
+  Figure congruence;
+  std::vector<CongruenceDeviation> congruenceDeviations;
+  // Some "each other" master was degenerate (see CongruenceDeviation::degenerate).
+  bool congruenceDegenerateMaster = false;
   std::vector<const Figure*> figures() const {
     return {&kappaG, &planarity, &circularity, &fairnessII, &fairnessIII, &proximity, &boundary};
   }
@@ -67,6 +87,17 @@ struct QualityRequest {
   // needed (the solver's per-iteration checks).
   planar::TrivialityOptions triviality;
   bool measureTriviality = true;
+  // Congruent properties: the polylines of `family` asked to be "congruent" whose index is
+  // selected by (every, offset), against `curve`, or (curve null, "each other") against the
+  // first of them (reference::congruentEligible: at least 3 vertices). indexScale: polyline
+  // index c of the measured web is index indexScale·c of the job's lattice (coarse levels), as
+  // in the property tags and the terms.
+  struct Congruence {
+    int family = 1, every = 1, offset = 0;
+    const reference::BoundaryCurve* curve = nullptr;
+    int indexScale = 1;
+  };
+  std::vector<Congruence> congruence;
 };
 
 // Figures of `web`: polylines are judged by web.info[r][k].properties.

@@ -1,3 +1,3 @@
 hexweb_kernel_area(reference
-  SOURCES bvh_detail.cpp triangle_mesh_index.cpp surface.cpp boundary_curve.cpp
+  SOURCES bvh_detail.cpp triangle_mesh_index.cpp surface.cpp boundary_curve.cpp rigid_fit.cpp
   DEPS hexweb::deps::occt TBB::tbb)

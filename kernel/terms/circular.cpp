@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "kernel/lattice/plane_fit.h"
+#include "kernel/terms/quaternion.h"
 
 namespace hexweb::terms {
 
@@ -16,26 +17,6 @@ namespace {
 constexpr int kVars = 9;  // b0 b1 b2 b3 qw qx qy qz u
 
 double pratt(const Eigen::Vector4d& b) { return b[1] * b[1] + b[2] * b[2] - 4.0 * b[0] * b[3]; }
-
-// P(q) = |q|² R(q) for q = (w, x, y, z) and its partial derivatives dP/dq_k.
-Eigen::Matrix3d quadraticRotation(double w, double x, double y, double z) {
-  Eigen::Matrix3d P;
-  P << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y), 2 * (x * y + w * z),
-      w * w - x * x + y * y - z * z, 2 * (y * z - w * x), 2 * (x * z - w * y), 2 * (y * z + w * x),
-      w * w - x * x - y * y + z * z;
-  return P;
-}
-
-std::array<Eigen::Matrix3d, 4> quadraticRotationDerivatives(double w, double x, double y,
-                                                            double z) {
-  std::array<Eigen::Matrix3d, 4> d;
-  d[0] << w, -z, y, z, w, -x, -y, x, w;
-  d[1] << x, y, z, y, -x, -w, z, w, -x;
-  d[2] << -y, x, w, x, y, z, -w, z, -y;
-  d[3] << -z, -w, x, w, -z, y, x, y, z;
-  for (auto& m : d) m *= 2.0;
-  return d;
-}
 
 }  // namespace
 

@@ -6,10 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+
+#include "tests/apps/web_json.h"
+#include "tests/oracles.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -103,96 +107,30 @@ std::string planarJob(const std::string& surface, int vertices) {
     "proximity": { "mode": "web-to-reference", "weight": 1 } })";
 }
 
-// Independent figures from web.json: planarity by PCA per polyline, fairness III, bbox.
+// Independent figures from web.json (tests/oracles.h): planarity of the planar polylines, fairness
+// III over all three families (the jobs here fair [1, 2, 3] with order 3), bounding-box diagonal.
 struct Recomputed {
   double diagonal = 0, planarity = 0, fairness3 = 0;
   std::vector<Eigen::Vector3d> V;
 };
 
 Recomputed recompute(const json& web) {
+  const hexweb::oracle::Web w = hexweb::oracle::webFromJson(web);
   Recomputed r;
-  for (const auto& v : web.at("vertices")) r.V.emplace_back(v[0], v[1], v[2]);
-  Eigen::Vector3d lo = r.V[0], hi = r.V[0];
-  for (const auto& p : r.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  r.diagonal = (hi - lo).norm();
-  for (const auto& pl : web.at("polylines")) {
-    std::vector<Eigen::Vector3d> P;
-    for (int id : pl.at("vertices")) P.push_back(r.V.at(id));
-    const bool closed = pl.value("closed", false);
-    const int n = static_cast<int>(P.size());
-    for (int s = 0; s + 3 < n || (closed && s < n && n >= 4); ++s) {
-      auto at = [&](int k) { return P[(s + k) % n]; };
-      r.fairness3 = std::max(r.fairness3, (at(0) - 3 * at(1) + 3 * at(2) - at(3)).norm());
-    }
-    if (n < 4) continue;
-    Eigen::MatrixXd M(n, 3);
-    for (int k = 0; k < n; ++k) M.row(k) = P[k].transpose();
-    const Eigen::RowVector3d mean = M.colwise().mean();
-    M.rowwise() -= mean;
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinV);
-    const Eigen::Vector3d nrm = svd.matrixV().col(2);
-    r.planarity = std::max(r.planarity, (M * nrm).cwiseAbs().maxCoeff());
-  }
+  r.V = w.V;
+  r.diagonal = w.diagonal();
+  r.planarity = hexweb::oracle::planarity(w).overall();
+  r.fairness3 = hexweb::oracle::fairness(w, {1, 2, 3}, 3).overall();
   return r;
 }
 
-// Brute-force distance from points to an OBJ triangle mesh (no acceleration structure).
-struct TriangleMesh {
-  std::vector<Eigen::Vector3d> V;
-  std::vector<std::array<int, 3>> F;
-};
+using hexweb::oracle::readObj;
+using TriangleMesh = hexweb::oracle::Mesh;
 
-TriangleMesh readObj(const fs::path& obj) {
-  TriangleMesh m;
-  std::ifstream in(obj);
-  std::string tag;
-  while (in >> tag) {
-    if (tag == "v") {
-      double x, y, z;
-      in >> x >> y >> z;
-      m.V.emplace_back(x, y, z);
-    } else if (tag == "f") {
-      int a, b, c;
-      in >> a >> b >> c;
-      m.F.push_back({a - 1, b - 1, c - 1});
-    }
-  }
-  return m;
-}
-
-double maxDistanceToMesh(const std::vector<Eigen::Vector3d>& pts, const TriangleMesh& mesh);
+using hexweb::oracle::maxDistanceToMesh;
 
 double maxDistanceToObj(const std::vector<Eigen::Vector3d>& pts, const fs::path& obj) {
   return maxDistanceToMesh(pts, readObj(obj));
-}
-
-// Brute force: every point against every triangle.
-double maxDistanceToMesh(const std::vector<Eigen::Vector3d>& pts, const TriangleMesh& mesh) {
-  const auto& V = mesh.V;
-  const auto& F = mesh.F;
-  auto segDist = [](const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    const Eigen::Vector3d ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    return (a + t * ab - p).norm();
-  };
-  double worst = 0;
-  for (const auto& p : pts) {
-    double best = 1e300;
-    for (const auto& f : F) {
-      const Eigen::Vector3d a = V[f[0]], b = V[f[1]], c = V[f[2]];
-      const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
-      const Eigen::Vector3d q = p - n.dot(p - a) * n;
-      // Inside test by barycentric signs.
-      const double s1 = (b - a).cross(q - a).dot(n), s2 = (c - b).cross(q - b).dot(n),
-                   s3 = (a - c).cross(q - c).dot(n);
-      double d = (s1 >= 0 && s2 >= 0 && s3 >= 0)
-                     ? std::abs(n.dot(p - a))
-                     : std::min({segDist(p, a, b), segDist(p, b, c), segDist(p, c, a)});
-      best = std::min(best, d);
-    }
-    worst = std::max(worst, best);
-  }
-  return worst;
 }
 
 }  // namespace
@@ -248,17 +186,67 @@ TEST(Cli, RunSmallJobWritesOutputsAndFiguresAgree) {
               q["figures"]["planarity"]["absolute"].get<double>(), 1e-12);
 }
 
+// Paper Sec. 3.1 on a lattice whose counts are known in closed form: the parallelogram
+// n1 x n2 (n1 <= n2) has n1·n2 vertices, (n1-2)(n2-2) of them interior; L1 (i const) has n1
+// polylines of n2 vertices, L2 n2 of n1, and L3 (i+j const) n1+n2-1 polylines whose lengths rise
+// 1..n1, stay n1 (n2-n1+1 times) and fall again, so that over its n1+n2-7 polylines with more
+// than 3 vertices Σ(n-3) = (n1-3)(n2-3). C_planar(L) = #vertices - 3·#planes over the polylines
+// with more than 3 vertices; d.o.f. = 3#V - Σ C_planar >= 3·#planes.
 TEST(Cli, DofPrintsPaperCounts) {
   TempDir d;
   writeWaveObj(d / "wave.obj");
-  write(d / "job.json", planarJob("wave.obj", 400));
+  const long n1 = 14, n2 = 19;
+  std::string job = planarJob("wave.obj", 400);
+  const std::string footprint = "\"domain\": \"footprint\", \"vertices\": 400";
+  job.replace(job.find(footprint), footprint.size(),
+              "\"domain\": \"parallelogram\", \"size\": [" + std::to_string(n1) + ", " +
+                  std::to_string(n2) + "]");
+  write(d / "job.json", job);
   const Result r = runHexweb("dof " + (d / "job.json").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
-  EXPECT_EQ(j["variables"].get<long>(), 3 * j["vertices"].get<long>());
-  EXPECT_EQ(j["remaining"].get<long>(), j["variables"].get<long>() - j["conditions"].get<long>());
-  // Sec. 3.1: three planar families leave at least 3 d.o.f. per plane.
-  EXPECT_GT(j["remaining"].get<long>(), 0);
+  const long V = n1 * n2;
+  EXPECT_EQ(j["vertices"].get<long>(), V);
+  EXPECT_EQ(j["interior_vertices"].get<long>(), (n1 - 2) * (n2 - 2));
+  const long planes[3] = {n1, n2, n1 + n2 - 7};
+  const long conditions[3] = {n1 * (n2 - 3), n2 * (n1 - 3), (n1 - 3) * (n2 - 3)};
+  ASSERT_EQ(j["by_property"].size(), 3u);
+  long C = 0, P = 0, incidences = 0;
+  for (int r3 = 0; r3 < 3; ++r3) {
+    const json& line = j["by_property"][r3];
+    EXPECT_EQ(line["polylines"].get<long>(), planes[r3]) << "L" << r3 + 1;
+    EXPECT_EQ(line["conditions"].get<long>(), conditions[r3]) << "L" << r3 + 1;
+    C += conditions[r3], P += planes[r3], incidences += conditions[r3] + 3 * planes[r3];
+  }
+  EXPECT_EQ(j["variables"].get<long>(), 3 * V);
+  EXPECT_EQ(j["conditions"].get<long>(), C);         // 224 + 209 + 176
+  EXPECT_EQ(j["remaining"].get<long>(), 3 * V - C);  // 189
+  // The same count in the paper's unknowns: 3#V coordinates and 4 per plane (n, u), less one
+  // condition per vertex in a plane and one |n| = 1 per plane.
+  EXPECT_EQ(j["remaining"].get<long>(), 3 * V + 4 * P - incidences - P);
+  EXPECT_GE(j["remaining"].get<long>(), 3 * P);  // 189 >= 177
+}
+
+// Paper Example 6 on the bundled Fig. 9 job (a cylinder lattice of m = 105 rows of n = 128
+// vertices, L2 and L3 geodesic, every 6th L1 polyline horizontal): 2n(m-2) geodesic conditions,
+// n-1 per horizontal polyline, d.o.f. = n(m+4) - (n-1)·h. The paper writes h = ⌊m/k⌋, which
+// counts the selected polylines when k divides m; here k = 6 selects the indices 0, 6, ..., 102:
+// h = ⌈105/6⌉ = 18.
+TEST(Cli, DofOfTheBundledCylinderJobIsExample6) {
+  const Result r =
+      runHexweb("dof " + (kModels / "jobs" / "fig09_cylinder_weave.json").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  const long n = 128, m = 105, h = 18;
+  EXPECT_EQ(j["vertices"].get<long>(), n * m);
+  EXPECT_EQ(j["interior_vertices"].get<long>(), n * (m - 2));
+  ASSERT_EQ(j["by_property"].size(), 3u);
+  EXPECT_EQ(j["by_property"][0]["conditions"].get<long>(), n * (m - 2));  // geodesic L2
+  EXPECT_EQ(j["by_property"][1]["conditions"].get<long>(), n * (m - 2));  // geodesic L3
+  EXPECT_EQ(j["by_property"][2]["conditions"].get<long>(), (n - 1) * h);  // horizontal L1
+  EXPECT_EQ(j["by_property"][2]["polylines"].get<long>(), h);
+  EXPECT_EQ(j["variables"].get<long>(), 3 * n * m);
+  EXPECT_EQ(j["remaining"].get<long>(), n * (m + 4) - (n - 1) * h);  // 11666
 }
 
 TEST(Cli, BadInputExitsTwoAndWritesNothing) {
@@ -475,26 +463,19 @@ TEST(Cli, WebThroughBoundaryCurveBothVariants) {
         const int a = t[k], b = t[(k + 1) % 3];
         edgeCount[std::minmax(a, b)] += 1;
       }
-    std::vector<Eigen::Vector3d> dense;
-    for (int k = 0; k < n; ++k)
-      for (int s = 0; s < 64; ++s)
-        dense.push_back(pts[k] + (pts[(k + 1) % n] - pts[k]) * (s / 64.0));
+    // quality.json's figure: the maximum over 8000 arc-length samples of the curve
+    // (oracle::arcLengthSamples) of the distance to the boundary edges.
     double worst = 0;
-    for (const auto& p : dense) {
+    for (const auto& p : hexweb::oracle::arcLengthSamples(pts, true, 8000)) {
       double best = 1e300;
-      for (const auto& [e, c] : edgeCount) {
-        if (c != 1) continue;
-        const Eigen::Vector3d a = rc.V[e.first], b = rc.V[e.second], ab = b - a;
-        const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-        best = std::min(best, (a + t * ab - p).norm());
-      }
+      for (const auto& [e, c] : edgeCount)
+        if (c == 1)
+          best = std::min(best,
+                          hexweb::oracle::pointSegmentDistance(p, rc.V[e.first], rc.V[e.second]));
       worst = std::max(worst, best);
     }
     const double reported = q["figures"]["boundary"]["absolute"];
-    // quality.json samples the curve at 2000 equally spaced points, the test 64 points per
-    // segment (25600): the reported maximum is at most the denser one and close to it.
-    EXPECT_LE(reported, worst * (1 + 1e-9)) << mode;
-    EXPECT_GE(reported, 0.95 * worst) << mode;
+    EXPECT_NEAR(reported, worst, 1e-9 * rc.diagonal) << mode;
     EXPECT_LE(q["figures"]["boundary"]["relative"].get<double>(),
               0.5 * q["initial_figures"]["boundary"]["relative"].get<double>())
         << mode << ": the boundary term did not pull the web to the curve";
@@ -525,19 +506,22 @@ TEST(Cli, ReferenceToWebProximity) {
   const Recomputed rc = recompute(web);
   EXPECT_LE(q["figures"]["planarity"]["relative"].get<double>(), 0.009);
   // In this mode m_prox is the expression of f_prox: the reference's distance to the web (paper
-  // Fig. 11 caption). Recomputed from the wave's vertices and triangle centroids against the
-  // web's triangles, by brute force; quality.json uses 20000 random samples, so the two maxima
-  // agree closely but not exactly.
+  // Fig. 11 caption), over the reference's tessellation vertices (the wave's own vertices) and
+  // 20000 random samples of it. Brute force against the web's triangles bounds it from both
+  // sides: at least the maximum over the wave's vertices (they are among the samples), at most
+  // the supremum over the wave, bounded above by oracle::maxDistanceUpperBound (the distance to
+  // one web triangle is convex, so on a piece of a wave triangle at most its value at a corner).
   TriangleMesh webMesh;
   webMesh.V = rc.V;
   for (const auto& t : web["triangles"]) webMesh.F.push_back({t[0], t[1], t[2]});
   const TriangleMesh wave = readObj(d / "wave.obj");
-  std::vector<Eigen::Vector3d> probes = wave.V;
-  for (const auto& f : wave.F) probes.push_back((wave.V[f[0]] + wave.V[f[1]] + wave.V[f[2]]) / 3.0);
-  const double brute = maxDistanceToMesh(probes, webMesh);
+  const double atVertices = maxDistanceToMesh(wave.V, webMesh);
+  const double upper = hexweb::oracle::maxDistanceUpperBound(wave, webMesh, 2);
   const double reported = q["figures"]["proximity"]["absolute"].get<double>();
-  EXPECT_GT(reported, 0.8 * brute);
-  EXPECT_LT(reported, 1.25 * brute);
+  EXPECT_GE(reported, atVertices - 1e-9 * rc.diagonal);
+  EXPECT_LE(reported, upper + 1e-9 * rc.diagonal);
+  std::cout << "[ proximity ] reference-to-web: wave vertices " << atVertices << " <= reported "
+            << reported << " <= bound " << upper << "\n";
   EXPECT_LE(q["figures"]["proximity"]["relative"].get<double>(), 0.01);
   const json& terms = q["solver"]["terms"];
   ASSERT_EQ(terms.size(), 5u);

@@ -378,6 +378,21 @@ TEST_F(JobTest, CompatiblePropertiesOnTheSamePolylinesParse) {
   EXPECT_EQ(job.properties.size(), 9u);
 }
 
+// JSON has no infinity, but its text can hold a number beyond a double (1e999, -1e999): the
+// reader refuses it as invalid JSON naming the number, instead of reading an infinite weight.
+TEST_F(JobTest, NumberTooLargeForADoubleIsAnInputError) {
+  for (const std::string number : {"1e999", "-1e999"}) {
+    std::string text = kFullJob;
+    const std::string from = R"("boundary":  { "mode": "closest", "weight": 1 })";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(),
+                 R"("boundary":  { "mode": "closest", "weight": )" + number + " }");
+    EXPECT_THAT(errorOf(text), HasSubstr("job.json: expected valid JSON, got number overflow "
+                                         "parsing '" +
+                                         number + "'"));
+  }
+}
+
 // One bad job: a change to the full job and the message it must give (after "job.json: ").
 struct BadJob {
   const char* label;
@@ -429,7 +444,7 @@ const BadJob kBadJobs[] = {
      "properties[0].family: expected 1, 2 or 3, got nothing (the key is missing)"},
     {"property_name", [](J& j) { j["properties"][0]["property"] = "plannar"; },
      "properties[0].property: expected one of \"geodesic\", \"planar\", \"horizontal\", "
-     "\"vertical\" or \"circular\", got \"plannar\" (did you mean \"planar\"?)"},
+     "\"vertical\", \"circular\" or \"congruent\", got \"plannar\" (did you mean \"planar\"?)"},
     {"every_zero", [](J& j) { j["properties"][1]["every"] = 0; },
      "properties[1].every: expected an integer >= 1, got 0"},
     {"offset_too_large", [](J& j) { j["properties"][1]["offset"] = 4; },
@@ -448,8 +463,10 @@ const BadJob kBadJobs[] = {
      "properties[1].weight: expected a finite number > 0, got -2"},
     {"weight_zero", [](J& j) { j["proximity"]["weight"] = 0; },
      "proximity.weight: expected a finite number > 0, got 0"},
-    {"weight_infinite", [](J& j) { j["boundary"]["weight"] = 1e308 * 10; },
-     "boundary.weight: expected a finite number > 0, got"},
+    // JSON has no infinity (nlohmann writes an infinite double as null): a null weight here,
+    // a number that overflows a double in JobTest.NumberTooLargeForADoubleIsAnInputError.
+    {"weight_null", [](J& j) { j["boundary"]["weight"] = nullptr; },
+     "boundary.weight: expected a finite number > 0, got null"},
     {"weight_bool", [](J& j) { j["fairing"][0]["weight"] = true; },
      "fairing[0].weight: expected a finite number > 0, got true"},
     {"properties_not_array", [](J& j) { j["properties"] = J::object(); },

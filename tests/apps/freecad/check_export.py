@@ -5,7 +5,8 @@ import json
 import os
 import sys
 
-sys.path.append("/usr/lib/freecad-python3/lib")
+# FreeCAD.so: run_freecad.sh sets HEXWEB_FREECAD_LIB (Debian's FreeCAD 0.20 by default).
+sys.path.append(os.environ.get("HEXWEB_FREECAD_LIB", "/usr/lib/freecad-python3/lib"))
 import FreeCAD  # noqa: E402
 import Part  # noqa: E402
 

@@ -10,7 +10,8 @@ import sys
 import tempfile
 import traceback
 
-sys.path.append("/usr/lib/freecad-python3/lib")
+# FreeCAD.so: run_freecad.sh sets HEXWEB_FREECAD_LIB (Debian's FreeCAD 0.20 by default).
+sys.path.append(os.environ.get("HEXWEB_FREECAD_LIB", "/usr/lib/freecad-python3/lib"))
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--hexweb", required=True)

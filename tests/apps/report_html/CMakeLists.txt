@@ -3,7 +3,10 @@
 # in Debian's chromium; PNG stills through bin/hexweb-render.
 add_executable(report_html_run report_html_run.cpp)
 target_link_libraries(report_html_run PRIVATE hexweb_app hexweb_warnings)
-find_program(HEXWEB_NODE node REQUIRED)
+# Not REQUIRED: without node (or Chromium, or playwright-core) report_html.browser is still
+# registered and ctest reports it as skipped, with the reason in its output (exit code 77 of
+# run_node_test.sh or report_html_test.mjs). scripts/install-deps.sh installs all three.
+find_program(HEXWEB_NODE node)
 set(runs ${CMAKE_CURRENT_BINARY_DIR}/runs)
 add_test(NAME report_html.run_fig06
          COMMAND report_html_run ${PROJECT_SOURCE_DIR}/models/jobs/fig06_planar_web.json
@@ -13,8 +16,8 @@ add_test(NAME report_html.run_13k
 set_tests_properties(report_html.run_fig06 report_html.run_13k PROPERTIES
                      FIXTURES_SETUP report_html_runs LABELS browser TIMEOUT 300)
 add_test(NAME report_html.browser
-         COMMAND ${HEXWEB_NODE} --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/report_html_test.mjs)
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_node_test.sh "${HEXWEB_NODE}"
+                 ${CMAKE_CURRENT_SOURCE_DIR}/report_html_test.mjs)
 set_tests_properties(report_html.browser PROPERTIES
-  FIXTURES_REQUIRED report_html_runs LABELS browser TIMEOUT 600
-  RUN_SERIAL TRUE  # the 2 s load budget is measured on the 2-core machine, not beside a build
+  FIXTURES_REQUIRED report_html_runs LABELS browser TIMEOUT 600 SKIP_RETURN_CODE 77
   ENVIRONMENT "HEXWEB_NPM_MODULES=${HEXWEB_NPM_MODULES};HEXWEB_RUNS=${runs};HEXWEB_RENDER=${PROJECT_BINARY_DIR}/bin/hexweb-render;HEXWEB_SHOTS=${CMAKE_CURRENT_BINARY_DIR}/shots")

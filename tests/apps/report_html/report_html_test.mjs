@@ -1,6 +1,10 @@
 // report.html of finished runs in headless Chromium (issue 7). Environment (set by CMake):
 // HEXWEB_RUNS (folders fig06/ and web13k/ of report_html_run), HEXWEB_RENDER (bin/hexweb-render),
-// HEXWEB_SHOTS (where screenshots go), HEXWEB_NPM_MODULES.
+// HEXWEB_SHOTS (where screenshots go), HEXWEB_NPM_MODULES, optionally HEXWEB_CHROMIUM.
+// Functional checks only: how fast a page loads is the benchmark `bench-report-load`
+// (apps/bench/report_load.cmake), reported there and never asserted here.
+// Without Chromium or playwright-core the test exits 77, which ctest reports as skipped
+// (SKIP_RETURN_CODE in CMakeLists.txt), after printing what is missing.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -10,8 +14,20 @@ import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const { launch, openReport } = await import(
+const { launch, openReport, loadPlaywright } = await import(
   path.join(here, '..', '..', '..', 'io', 'viewer', 'render_still.mjs'));
+{
+  // The tools this test needs, as render_still.mjs looks for them.
+  const missing = [];
+  const chromium = process.env.HEXWEB_CHROMIUM || '/usr/bin/chromium';
+  if (!fs.existsSync(chromium))
+    missing.push(`Chromium (${chromium}; apt-get install chromium, scripts/install-deps.sh)`);
+  try { loadPlaywright(); } catch (e) { missing.push(e.message); }
+  if (missing.length) {
+    console.log(`SKIPPED report_html_test.mjs: ${missing.join('; ')}`);
+    process.exit(process.env.HEXWEB_REQUIRE_TEST_TOOLS ? 1 : 77);  // CI: a missing tool fails
+  }
+}
 const runs = process.env.HEXWEB_RUNS;
 const shots = process.env.HEXWEB_SHOTS || path.join(runs, 'shots');
 const fig06 = path.join(runs, 'fig06', 'report.html');
@@ -74,6 +90,23 @@ test('fig06 report loads without console errors and shows the web in its family 
   const file = path.join(shots, 'fig06-family.png');
   await page.screenshot({ path: file });
   const img = decodePng(fs.readFileSync(file));
+  // The legend has one entry per family, L1 L2 L3, in the page's three distinct family colors,
+  // and each color is on screen and is the color of every member of its family.
+  const data = await page.evaluate(() => JSON.parse(document.getElementById('hexweb-data').textContent));
+  const hex = (c) => '#' + c.map((x) => Math.round(x * 255).toString(16).padStart(2, '0')).join('');
+  assert.equal(data.familyColors.length, 3);
+  assert.deepEqual(scene.legend.colors, data.familyColors.map(hex));
+  assert.equal(new Set(scene.legend.colors).size, 3, `distinct family colors ${scene.legend.colors}`);
+  const entries = await page.$$eval('#legend div', (ds) => ds.map((d) =>
+    ({ text: d.textContent.trim(), swatch: d.querySelector('.swatch')?.style.background })));
+  assert.deepEqual(entries.map((e) => e.text), ['L1', 'L2', 'L3']);
+  for (const [r, e] of entries.entries())
+    assert.deepEqual(rgbOf(scene.legend.colors[r]), e.swatch.match(/\d+/g).map(Number), `L${r + 1} swatch`);
+  for (const r of [1, 2, 3]) {
+    const members = scene.polylines.filter((p) => p.family === r);
+    assert.ok(members.length > 0, `L${r} has members`);
+    for (const p of members) assert.equal(p.color, scene.legend.colors[r - 1], `L${r}(${p.index}) color`);
+  }
   for (const [r, color] of scene.legend.colors.entries()) {
     const n = countNear(img, rgbOf(color), 30);
     assert.ok(n > 0.002 * img.w * img.h, `L${r + 1} (${color}) covers ${n} pixels`);
@@ -179,20 +212,18 @@ test('the Fig. 4 layer shows Z and its projections onto the planes, as quality.j
   await page.close();
 });
 
-test('a 13k-vertex report loads in under 2 s', async () => {
-  // Best of five: the 2-core machine is shared with the build and other tests.
-  const times = [];
-  for (let k = 0; k < 5; ++k) {
-    const { page, errors, ms } = await openReport(browser, web13k, '');
-    const scene = await page.evaluate(() => window.hexwebScene);
-    assert.deepEqual(errors, []);
-    assert.ok(scene.vertices >= 13000, `${scene.vertices} vertices`);
-    times.push(ms);
-    await page.close();
-  }
-  const best = Math.min(...times);
-  console.log(`13k report load times (ms): ${times.join(', ')}`);
-  assert.ok(best < 2000, `load ${best} ms`);
+// Functional only: the 13k-vertex page finishes loading (window.hexwebScene.ready) without
+// console errors and shows every vertex of the run. Its load time is the benchmark
+// `cmake --build build --target bench-report-load` (median of repeated loads, not asserted).
+test('a 13k-vertex report loads without errors and shows the whole web', async () => {
+  const web = JSON.parse(fs.readFileSync(path.join(runs, 'web13k', 'web.json'), 'utf8'));
+  const vertices = web.vertices.length;
+  assert.ok(vertices >= 13000, `web.json has ${vertices} vertices`);
+  const { page, errors } = await openReport(browser, web13k, '');
+  const scene = await page.evaluate(() => window.hexwebScene);
+  assert.deepEqual(errors, []);
+  assert.equal(scene.vertices, vertices);
+  await page.close();
 });
 
 test('hexweb-render writes PNG stills of the fixed views in the page colors', () => {

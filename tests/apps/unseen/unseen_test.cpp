@@ -1,8 +1,8 @@
 // Issue 3, "what it must show 2": the bundled Fig. 11 row jobs, copied byte for byte as a new
 // user would copy an example and changed only in the reference they point at, work on boundary
 // curves and surfaces the project never bundled. The figures in quality.json are checked against
-// the paper's bounds and against an independent recomputation from web.json (this file's own
-// code, nothing of hexweb's but its command line).
+// the paper's bounds and against an independent recomputation from web.json (the test oracles
+// of tests/oracles.h, nothing of hexweb's but its command line).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "tests/apps/run_folder.h"
+#include "tests/apps/web_json.h"
+#include "tests/oracles.h"
 
 namespace fs = std::filesystem;
 using Eigen::Vector2d;
@@ -93,137 +95,21 @@ std::string copyJobReplacing(const std::string& jobName, const std::string& from
 
 using hexweb::testing::untrimmedOf;
 
-// ---- web.json, read independently --------------------------------------------------------------
+// ---- web.json, read independently: tests/apps/web_json.h; figures: tests/oracles.h ------------
 
-struct Web {
-  std::vector<Vector3d> V;
-  std::map<std::pair<int, int>, int> ij;
-  std::vector<std::array<int, 3>> T;
-  json polylines;
-  double diagonal = 0;
-};
+using hexweb::oracle::Web;
 
-Web readWeb(const fs::path& p) {
-  const json j = readJson(p);
-  Web w;
-  for (const auto& v : j.at("vertices")) w.V.emplace_back(v[0], v[1], v[2]);
-  const auto& ij = j.at("ij");
-  for (std::size_t k = 0; k < ij.size(); ++k)
-    w.ij[{ij[k][0].get<int>(), ij[k][1].get<int>()}] = static_cast<int>(k);
-  for (const auto& t : j.at("triangles")) w.T.push_back({t[0], t[1], t[2]});
-  w.polylines = j.at("polylines");
-  Vector3d lo = w.V.at(0), hi = w.V.at(0);
-  for (const auto& v : w.V) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  w.diagonal = (hi - lo).norm();
-  return w;
-}
+Web readWeb(const fs::path& p) { return hexweb::oracle::readWebJson(p); }
 
-// Maximum geodesic curvature per family (docs/ARCHITECTURE.md definitions) over the vertices
-// whose six ring neighbours all exist. Ring order e1..e6 = steps
-// (0,1),(1,0),(1,-1),(0,-1),(-1,0),(-1,1); family r runs along e_r and e_{r+3};
-// θ₊ = ω_r + ω_{r+1} + ω_{r+2} with ω_k the angle between e_k and e_{k+1}, θ₋ the other three;
-// κg = |θ₊ − θ₋| / (|e_r| + |e_{r+3}|).
-std::array<double, 3> maxKappaG(const Web& w) {
-  static const int step[6][2] = {{0, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, 0}, {-1, 1}};
-  std::array<double, 3> worst{0, 0, 0};
-  for (const auto& [q, v] : w.ij) {
-    std::array<Vector3d, 6> e;
-    bool full = true;
-    for (int k = 0; k < 6 && full; ++k) {
-      const auto it = w.ij.find({q.first + step[k][0], q.second + step[k][1]});
-      if (it == w.ij.end())
-        full = false;
-      else
-        e[k] = w.V[it->second] - w.V[v];
-    }
-    if (!full) continue;
-    std::array<double, 6> omega;
-    for (int k = 0; k < 6; ++k) {
-      const Vector3d &a = e[k], &b = e[(k + 1) % 6];
-      omega[k] = std::atan2(a.cross(b).norm(), a.dot(b));
-    }
-    for (int r = 0; r < 3; ++r) {
-      const double plus = omega[r] + omega[r + 1] + omega[r + 2];
-      const double minus = omega[r + 3] + omega[(r + 4) % 6] + omega[(r + 5) % 6];
-      const double kg = std::abs(plus - minus) / (e[r].norm() + e[r + 3].norm());
-      worst[r] = std::max(worst[r], kg);
-    }
-  }
-  return worst;
-}
-
-// Exact point-triangle distance (closest point by Voronoi regions, Ericson, RTCD 5.1.5).
-double pointTriangleDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b,
-                             const Vector3d& c) {
-  const Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
-  const Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double denom = 1 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
-}
-
-// Max over the points of the distance to the nearest triangle: brute force, with only a
-// bounding-sphere test to skip triangles that cannot be nearer than the best so far.
-double maxDistanceToTriangles(const std::vector<Vector3d>& pts, const Web& w) {
-  std::vector<Vector3d> centre(w.T.size());
-  std::vector<double> radius(w.T.size());
-  for (std::size_t t = 0; t < w.T.size(); ++t) {
-    const auto& f = w.T[t];
-    centre[t] = (w.V[f[0]] + w.V[f[1]] + w.V[f[2]]) / 3.0;
-    radius[t] = 0;
-    for (int k = 0; k < 3; ++k) radius[t] = std::max(radius[t], (w.V[f[k]] - centre[t]).norm());
-  }
-  double worst = 0;
-  std::size_t hint = 0;
-  for (const auto& p : pts) {
-    const auto dist = [&](std::size_t t) {
-      const auto& f = w.T[t];
-      return pointTriangleDistance(p, w.V[f[0]], w.V[f[1]], w.V[f[2]]);
-    };
-    double best = dist(hint);
-    for (std::size_t t = 0; t < w.T.size(); ++t) {
-      if ((p - centre[t]).norm() - radius[t] >= best) continue;
-      const double d = dist(t);
-      if (d < best) best = d, hint = t;
-    }
-    worst = std::max(worst, best);
-  }
-  return worst;
-}
-
-// Least-squares plane by PCA: the centroid and the eigenvector of the smallest eigenvalue of the
-// 3x3 covariance; u, v span the plane.
+// The plane of the curve's outline (the trimmed web must lie inside it): its principal axes.
 struct Plane {
-  Vector3d mean, n, u, v;
+  Vector3d mean, u, v;
   Vector2d toPlane(const Vector3d& p) const { return {u.dot(p - mean), v.dot(p - mean)}; }
-  double distance(const Vector3d& p) const { return std::abs(n.dot(p - mean)); }
 };
 
 Plane fitPlane(const std::vector<Vector3d>& P) {
-  Plane pl;
-  pl.mean.setZero();
-  for (const auto& p : P) pl.mean += p;
-  pl.mean /= static_cast<double>(P.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : P) C += (p - pl.mean) * (p - pl.mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);  // eigenvalues ascending
-  pl.n = es.eigenvectors().col(0);
-  pl.u = es.eigenvectors().col(2);
-  pl.v = pl.n.cross(pl.u);
-  return pl;
+  const hexweb::oracle::Axes ax = hexweb::oracle::principalAxes(P);
+  return {ax.mean, ax.line, ax.normal.cross(ax.line)};
 }
 
 bool insidePolygon(const std::vector<Vector2d>& poly, const Vector2d& q) {
@@ -235,28 +121,6 @@ bool insidePolygon(const std::vector<Vector2d>& poly, const Vector2d& q) {
       in = !in;
   }
   return in;
-}
-
-// Circularity of one polyline: PCA plane, then Kåsa's algebraic circle fit in that plane
-// (minimize Σ (x² + y² + D x + E y + F)²); max over the vertices of the distance to the plane
-// and | |p − c| − r |.
-double circularity(const std::vector<Vector3d>& P) {
-  const Plane pl = fitPlane(P);
-  Eigen::MatrixXd A(P.size(), 3);
-  Eigen::VectorXd b(P.size());
-  std::vector<Vector2d> q;
-  for (std::size_t k = 0; k < P.size(); ++k) {
-    q.push_back(pl.toPlane(P[k]));
-    A.row(k) << q[k].x(), q[k].y(), 1;
-    b(k) = -q[k].squaredNorm();
-  }
-  const Eigen::Vector3d s = A.colPivHouseholderQr().solve(b);
-  const Vector2d c(-s(0) / 2, -s(1) / 2);
-  const double r = std::sqrt(std::max(0.0, c.squaredNorm() - s(2)));
-  double worst = 0;
-  for (std::size_t k = 0; k < P.size(); ++k)
-    worst = std::max({worst, pl.distance(P[k]), std::abs((q[k] - c).norm() - r)});
-  return worst;
 }
 
 // ---- unseen boundary curves --------------------------------------------------------------------
@@ -346,31 +210,27 @@ TEST_P(UnseenCurves, Fig07JobGivesGeodesicWebThroughTheCurve) {
   const json q = readJson(untrimmedOf(d / "out", "quality.json"));
   const json& f = q.at("figures");
   const Web web = readWeb(untrimmedOf(d / "out", "web.json"));
-  const double diag = web.diagonal;
+  const double diag = web.diagonal();
   EXPECT_NEAR(q.at("bbox_diagonal").get<double>(), diag, 1e-9 * diag);
 
-  // Geodesic curvature, all three families.
-  const std::array<double, 3> kg = maxKappaG(web);
+  // Geodesic curvature, all three families (tests/oracles.h: ring angles by Kahan's formula).
+  const std::array<double, 3> kg = hexweb::oracle::maxKappaG(web).family;
   const double kgMax = *std::max_element(kg.begin(), kg.end());
   for (int r3 = 0; r3 < 3; ++r3) {
     const std::string L = "L" + std::to_string(r3 + 1);
+    ASSERT_GE(kg[r3], 0.0) << L << " has no geodesic polyline";
     EXPECT_NEAR(f["max_kappa_g"]["per_family"][L]["absolute"].get<double>(), kg[r3], 1e-9 * kg[r3])
         << cc.name << " " << L;
   }
   EXPECT_NEAR(f["max_kappa_g"]["relative"].get<double>(), kgMax * diag, 1e-9 * kgMax * diag);
   EXPECT_LE(f["max_kappa_g"]["relative"].get<double>(), 0.05) << cc.name;
 
-  // Boundary on the web: curve samples (16 per segment) to the web's triangles. quality.json
-  // uses its own, sparser samples of the same polygon, so its maximum is close to this one and
-  // usually a little below it (on these curves about 0.90-1.0 of it), not equal.
-  std::vector<Vector3d> samples;
-  for (std::size_t k = 0; k < curve.size(); ++k)
-    for (int s = 0; s < 16; ++s)
-      samples.push_back(curve[k] + (curve[(k + 1) % curve.size()] - curve[k]) * (s / 16.0));
-  const double bdry = maxDistanceToTriangles(samples, web);
+  // Boundary on the web: the curve's distance to the web's triangles at quality.json's 8000
+  // arc-length samples of the curve (tests/oracles.h arcLengthSamples), by brute force.
+  const double bdry = hexweb::oracle::maxDistanceToMesh(
+      hexweb::oracle::arcLengthSamples(curve, true, 8000), web.mesh());
   const double reported = f["boundary"]["absolute"].get<double>();
-  EXPECT_GE(reported, 0.9 * bdry) << cc.name;
-  EXPECT_LE(reported, 1.1 * bdry) << cc.name;
+  EXPECT_NEAR(reported, bdry, 1e-9 * diag) << cc.name;
   EXPECT_LE(f["boundary"]["relative"].get<double>(), 0.001) << cc.name;
   EXPECT_LE(bdry / diag, 0.001) << cc.name;
 
@@ -476,45 +336,37 @@ TEST_P(UnseenSurfaces, Fig10JobGivesCircularArcs) {
   const json q = readJson(untrimmedOf(d / "out", "quality.json"));
   const json& f = q.at("figures");
   const Web web = readWeb(untrimmedOf(d / "out", "web.json"));
-  const double diag = web.diagonal;
+  const double diag = web.diagonal();
   EXPECT_NEAR(q.at("bbox_diagonal").get<double>(), diag, 1e-9 * diag);
 
-  // Circularity of the polylines of family 3 asked to be circular. The fitted circle differs
-  // between fits (here Kåsa's in the PCA plane; the quality figure uses its own least-squares
-  // circle), and with it the maximum deviation, so the two agree within a factor, not exactly.
-  double circ = 0;
+  // Circularity of the polylines of family 3 asked to be circular, by the test oracle (its own
+  // PCA plane by Jacobi rotations and Pratt circle by Chernov's Newton iteration): the same
+  // definition, so the same value.
   int circular = 0;
-  for (const auto& pl : web.polylines) {
-    if (pl.at("family").get<int>() != 3) continue;
-    const auto& props = pl.at("properties");
-    if (std::find(props.begin(), props.end(), "circular") == props.end()) continue;
-    std::vector<Vector3d> P;
-    for (int id : pl.at("vertices")) P.push_back(web.V.at(id));
-    if (P.size() < 4) continue;
-    ++circular;
-    circ = std::max(circ, circularity(P));
-  }
+  for (const auto& pl : web.polylines)
+    if (pl.family == 3 && pl.has("circular") && pl.vertices.size() >= 4) ++circular;
   EXPECT_GT(circular, 10) << sc.name;
+  const double circ = hexweb::oracle::circularity(web).family[2];
   const double reported = f["circularity"]["absolute"].get<double>();
+  EXPECT_NEAR(reported, circ, 1e-9 * diag) << sc.name;
   EXPECT_LE(f["circularity"]["relative"].get<double>(), 0.002) << sc.name;
-  EXPECT_LE(circ / diag, 0.002) << sc.name;
-  EXPECT_GE(reported, 0.5 * circ) << sc.name;
-  EXPECT_LE(reported, 2.0 * circ) << sc.name;
 
   // Geodesic curvature of families 1 and 2.
-  const std::array<double, 3> kg = maxKappaG(web);
+  const std::array<double, 3> kg = hexweb::oracle::maxKappaG(web).family;
   for (int r2 = 0; r2 < 2; ++r2) {
     const std::string L = "L" + std::to_string(r2 + 1);
+    ASSERT_GE(kg[r2], 0.0) << L << " has no geodesic polyline";
     EXPECT_NEAR(f["max_kappa_g"]["per_family"][L]["absolute"].get<double>(), kg[r2], 1e-9 * kg[r2])
         << sc.name << " " << L;
     EXPECT_NEAR(f["max_kappa_g"]["per_family"][L]["relative"].get<double>(), kg[r2] * diag,
                 1e-9 * kg[r2] * diag)
         << sc.name << " " << L;
   }
+  EXPECT_LT(kg[2], 0.0) << "family 3 is not asked to be geodesic";
 
   std::cout << "[unseen surface " << sc.name << "] vertices " << web.V.size() << ", diag " << diag
             << ", circular polylines " << circular << "; circularity relative: quality "
-            << f["circularity"]["relative"].get<double>() << ", recomputed (Kasa) " << circ / diag
+            << f["circularity"]["relative"].get<double>() << ", recomputed " << circ / diag
             << "; max kappa_g relative: quality L1 "
             << f["max_kappa_g"]["per_family"]["L1"]["relative"].get<double>() << " L2 "
             << f["max_kappa_g"]["per_family"]["L2"]["relative"].get<double>() << ", recomputed L1 "

@@ -1,12 +1,12 @@
 // `hexweb variants` end to end: a 3x3 grid against each variant run alone, a failing variant,
 // resume after an interruption, shards merged against one run, bad sweep files.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,7 +15,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -216,58 +215,94 @@ TEST_F(Variants, FailingVariantIsRecordedAndTheOthersFinish) {
   EXPECT_NE(readFile(out / "summary.md").find("failed"), std::string::npos);
 }
 
+// The interrupt is deterministic, not timed: HEXWEB_TEST_PAUSE_AFTER_VARIANTS=2 (a test hook
+// of `hexweb variants`, documented in apps/hexweb/variants_command.cpp) makes the sweep start
+// only 2 variants and, once both have finished, wait for a signal. The test sends SIGINT after
+// the sweep says it paused, so exactly 2 variants are done and the other 4 are reported as not
+// run, however fast or loaded the machine is (also under `taskset -c 0`).
 TEST_F(Variants, RerunAfterInterruptionSkipsFinishedVariants) {
   const json sweep = {{"format", "hexweb-sweep/1"},
                       {"base", kBaseJob.string()},
                       {"grid", {{"lattice.vertices", {300, 350, 400, 450, 500, 550}}}}};
   const fs::path file = sweepFile(sweep);
   const fs::path out = dir_ / "out";
-  // Start the sweep on one worker and interrupt it once two variants have finished.
-  const std::vector<std::string> args = {kCli.string(), "variants", file.string(), "-o",
-                                         out.string(),  "-j",       "1",           "--quiet"};
+  const fs::path err = dir_ / "interrupted_stderr.txt";
+  constexpr int kPauseAfter = 2, kTotal = 6;
+  // Two workers: both first variants run at once; the hook still starts no third one.
+  const std::vector<std::string> args = {
+      kCli.string(), "variants", file.string(), "-o", out.string(), "-j", "2"};
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  ASSERT_EQ(::setenv("HEXWEB_BIN", kHexweb.c_str(), 1), 0);
+  std::vector<std::string> env = {
+      "HEXWEB_BIN=" + kHexweb.string(),
+      "HEXWEB_TEST_PAUSE_AFTER_VARIANTS=" + std::to_string(kPauseAfter)};
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    if (kv.rfind("HEXWEB_BIN=", 0) != 0 && kv.rfind("HEXWEB_TEST_PAUSE_AFTER_VARIANTS=", 0) != 0)
+      env.push_back(kv);
+  }
+  std::vector<char*> envp;
+  for (const std::string& kv : env) envp.push_back(const_cast<char*>(kv.c_str()));
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  ASSERT_EQ(::posix_spawn_file_actions_init(&actions), 0);
+  ASSERT_EQ(::posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0),
+            0);
+  ASSERT_EQ(::posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
+                                               O_WRONLY | O_CREAT | O_TRUNC, 0644),
+            0);
   pid_t pid = 0;
-  ASSERT_EQ(::posix_spawn(&pid, kCli.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  const auto finished = [&] {
-    int n = 0;
-    for (int k = 0; k < 6; ++k) {
-      char id[8];
-      std::snprintf(id, sizeof id, "v%04d", k);
-      n += fs::exists(out / id / "variant.json");
-    }
-    return n;
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  while (finished() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ::kill(pid, SIGINT);
+  const int spawned =
+      ::posix_spawn(&pid, kCli.c_str(), &actions, nullptr, argv.data(), envp.data());
+  ::posix_spawn_file_actions_destroy(&actions);
+  ASSERT_EQ(spawned, 0);
+  // Wait for the pause (no time limit: ctest's timeout bounds a hang); a sweep that exits
+  // instead of pausing fails the test.
+  const std::string pausedLine = "paused after " + std::to_string(kPauseAfter) +
+                                 " variants (HEXWEB_TEST_PAUSE_AFTER_VARIANTS)";
   int st = 0;
+  while (readFile(err).find(pausedLine) == std::string::npos) {
+    if (::waitpid(pid, &st, WNOHANG) == pid)
+      FAIL() << "the sweep exited (status " << st << ") before pausing:\n" << readFile(err);
+    ::usleep(10000);
+  }
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
   ASSERT_EQ(::waitpid(pid, &st, 0), pid);
   ASSERT_TRUE(WIFEXITED(st));
-  ASSERT_EQ(WEXITSTATUS(st), 130) << "the sweep finished before it was interrupted";
-  const int doneBefore = finished();
-  ASSERT_GE(doneBefore, 2);
-  ASSERT_LT(doneBefore, 6);
+  ASSERT_EQ(WEXITSTATUS(st), 130) << readFile(err);
+  EXPECT_NE(readFile(err).find("interrupted after"), std::string::npos) << readFile(err);
+  EXPECT_NE(readFile(err).find("with " + std::to_string(kPauseAfter) + "/" +
+                               std::to_string(kTotal) + " done"),
+            std::string::npos)
+      << readFile(err);
+
+  // Exactly the first kPauseAfter variants finished; the others never started.
   std::map<std::string, fs::file_time_type> stamps;
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < kTotal; ++k) {
     char id[8];
     std::snprintf(id, sizeof id, "v%04d", k);
-    if (fs::exists(out / id / "variant.json"))
-      stamps[id] = fs::last_write_time(out / id / "quality.json");
+    EXPECT_EQ(fs::exists(out / id / "variant.json"), k < kPauseAfter) << id;
+    EXPECT_EQ(fs::exists(out / id / "quality.json"), k < kPauseAfter) << id;
+    if (k < kPauseAfter) stamps[id] = fs::last_write_time(out / id / "quality.json");
   }
-  // The interrupted run's summary lists the rest as not run.
-  EXPECT_NE(readFile(out / "summary.csv").find("pending"), std::string::npos);
+  // The interrupted run's summary lists them as ok and the rest as not run ("pending").
+  const Csv interrupted = readCsv(out / "summary.csv");
+  ASSERT_EQ(interrupted.rows.size(), static_cast<size_t>(kTotal));
+  for (int k = 0; k < kTotal; ++k)
+    EXPECT_EQ(interrupted.rows[static_cast<size_t>(k)].at("status"),
+              k < kPauseAfter ? "ok" : "pending")
+        << interrupted.rows[static_cast<size_t>(k)].at("variant");
+  EXPECT_NE(readFile(out / "summary.md").find("2 ok, 0 failed, 4 not run"), std::string::npos)
+      << readFile(out / "summary.md");
 
   const Result r = variants({file.string(), "-o", out.string(), "-j", "2"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find(std::to_string(doneBefore) + " already done"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 already done, 4 to run"), std::string::npos) << r.err;
   for (const auto& [id, stamp] : stamps)
     EXPECT_EQ(fs::last_write_time(out / id / "quality.json"), stamp) << id << " was run again";
   const Csv csv = readCsv(out / "summary.csv");
-  ASSERT_EQ(csv.rows.size(), 6u);
+  ASSERT_EQ(csv.rows.size(), static_cast<size_t>(kTotal));
   for (const auto& row : csv.rows) EXPECT_EQ(row.at("status"), "ok") << row.at("variant");
 }
 

@@ -30,7 +30,10 @@
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -47,6 +50,9 @@ namespace {
 using io::testing::TempDir;
 using testing::cylinderWeb;
 using testing::heightFieldWeb;
+using testing::heightFieldX;
+using testing::heightFieldXX;
+using testing::heightFieldY;
 
 ExportOptions opts(bool profiles = true, bool strips = false) {
   ExportOptions o;
@@ -252,29 +258,54 @@ TEST(CadRibs, DepthBeyondCurvatureIsAnError) {
             std::string::npos);
 }
 
-// The developed strip is a band of width h about a line, within the reported error.
-void expectStraightBand(const Strip& s, double h, double length) {
-  std::vector<gp_Pnt> ends;
-  std::vector<TopoDS_Edge> longEdges;
+// Measured on the developed face itself (not profiles.cpp's straightnessError): its two long
+// (non-line) edges sampled at 201 parameters, the centre line as their midpoints, and the
+// largest distance of that centre line from the chord through its ends.
+struct DevelopedBand {
+  std::vector<TopoDS_Edge> edges;  // the two long edges
+  gp_Pnt m0, m1;                   // ends of the centre line
+  double straightness = 0;         // max distance of the centre line from m0 m1
+};
+
+DevelopedBand measureBand(const Strip& s) {
+  DevelopedBand band;
   for (TopExp_Explorer e(s.developed, TopAbs_EDGE); e.More(); e.Next()) {
     BRepAdaptor_Curve c(TopoDS::Edge(e.Current()));
-    if (c.GetType() == GeomAbs_Line) continue;
-    longEdges.push_back(TopoDS::Edge(e.Current()));
+    if (c.GetType() != GeomAbs_Line) band.edges.push_back(TopoDS::Edge(e.Current()));
   }
-  ASSERT_EQ(longEdges.size(), 2u);
-  BRepAdaptor_Curve a(longEdges[0]), b(longEdges[1]);
-  const gp_Pnt m0((a.Value(a.FirstParameter()).XYZ() + b.Value(b.FirstParameter()).XYZ()) / 2);
-  const gp_Pnt m1((a.Value(a.LastParameter()).XYZ() + b.Value(b.LastParameter()).XYZ()) / 2);
-  const gp_Vec d = gp_Vec(m0, m1).Normalized();
-  for (const auto* c : {&a, &b})
+  if (band.edges.size() != 2) return band;
+  const BRepAdaptor_Curve a(band.edges[0]), b(band.edges[1]);
+  const auto at = [](const BRepAdaptor_Curve& c, int k) {
+    return c.Value(c.FirstParameter() + (c.LastParameter() - c.FirstParameter()) * k / 200);
+  };
+  band.m0 = gp_Pnt((at(a, 0).XYZ() + at(b, 0).XYZ()) / 2);
+  band.m1 = gp_Pnt((at(a, 200).XYZ() + at(b, 200).XYZ()) / 2);
+  const gp_Vec d = gp_Vec(band.m0, band.m1).Normalized();
+  for (int k = 0; k <= 200; ++k) {
+    const gp_Vec w(band.m0, gp_Pnt((at(a, k).XYZ() + at(b, k).XYZ()) / 2));
+    band.straightness = std::max(band.straightness, std::abs(w.X() * d.Y() - w.Y() * d.X()));
+  }
+  return band;
+}
+
+// The developed strip is a band of width h about its centre line: each long edge is h/2 from
+// the chord, within the centre line's own measured deviation from it.
+void expectStraightBand(const Strip& s, double h, double length) {
+  const DevelopedBand band = measureBand(s);
+  ASSERT_EQ(band.edges.size(), 2u) << s.name;
+  const gp_Vec d = gp_Vec(band.m0, band.m1).Normalized();
+  for (const TopoDS_Edge& edge : band.edges)
     for (int k = 0; k <= 200; ++k) {
-      const double u = c->FirstParameter() + (c->LastParameter() - c->FirstParameter()) * k / 200;
-      const gp_Vec w(m0, c->Value(u));
+      const BRepAdaptor_Curve c(edge);
+      const double u = c.FirstParameter() + (c.LastParameter() - c.FirstParameter()) * k / 200;
+      const gp_Vec w(band.m0, c.Value(u));
       const double dist = std::abs(w.X() * d.Y() - w.Y() * d.X());
-      EXPECT_NEAR(dist, h / 2, 2 * s.straightnessError + 1e-6 * length) << s.name;
+      EXPECT_NEAR(dist, h / 2, 2 * band.straightness + 1e-6 * length) << s.name;
     }
 }
 
+// A helix on the cylinder is a geodesic, so its strip develops onto a straight band: measured on
+// the developed face, its centre line leaves the chord by less than 1e-5 of the member length.
 TEST(CadStrips, GeodesicHelicesDevelopStraight) {
   const CadExport cad = buildExport(cylinderWeb(24, 7, 1.0), opts(false, true));
   ASSERT_EQ(cad.strips.size(), 2u * 24u);
@@ -282,24 +313,65 @@ TEST(CadStrips, GeodesicHelicesDevelopStraight) {
     const Member& m = cad.set.members[s.member];
     EXPECT_TRUE(valid(s.face)) << s.name;
     EXPECT_TRUE(valid(s.developed)) << s.name;
+    EXPECT_LT(measureBand(s).straightness, 1e-5 * m.length) << s.name;
     EXPECT_LT(s.straightnessError, 1e-5 * m.length) << s.name;
     EXPECT_NEAR(s.developedLength, m.length, 1e-3 * m.length) << s.name;
     expectStraightBand(s, 0.04, m.length);
   }
 }
 
+// How far the development of the strip along the plan-straight curve c(x) = (x, y0, f(x, y0))
+// of heightFieldWeb, x in [x0, x1], leaves its chord, from the closed-form geodesic curvature
+// (no code of io/cad): with c' = (1, 0, fx), c'' = (0, 0, fxx) and the unit normal
+// N = (-fx, -fy, 1)/|.|, κg = (c' × c'')·N / |c'|³ = fxx fy / (|(-fx, -fy, 1)| (1 + fx²)^{3/2}).
+// A development keeps κg: the flat centre line turns by θ(s) = ∫ κg ds.
+double predictedStraightness(double y0, double x0, double x1) {
+  const int n = 4000;
+  const double dx = (x1 - x0) / n;
+  std::vector<Eigen::Vector2d> P{Eigen::Vector2d::Zero()};
+  double theta = 0;
+  for (int k = 0; k < n; ++k) {
+    const double x = x0 + (k + 0.5) * dx;
+    const double fx = heightFieldX(x, y0), fy = heightFieldY(x, y0);
+    const double ds = std::sqrt(1 + fx * fx) * dx;
+    const double kg =
+        heightFieldXX(x, y0) * fy / (std::sqrt(1 + fx * fx + fy * fy) * std::pow(1 + fx * fx, 1.5));
+    theta += 0.5 * kg * ds;  // midpoint rule for the turn of this step
+    P.push_back(P.back() + ds * Eigen::Vector2d(std::cos(theta), std::sin(theta)));
+    theta += 0.5 * kg * ds;
+  }
+  const Eigen::Vector2d d = (P.back() - P.front()).normalized();
+  double worst = 0;
+  for (const auto& p : P) worst = std::max(worst, std::abs(p.x() * d.y() - p.y() * d.x()));
+  return worst;
+}
+
+// Family 2 of the height field runs straight in plan over z = f(x, y), not along geodesics: its
+// strips develop curved, as much as the closed-form geodesic curvature says, measured on the
+// developed face; the reported straightnessError is that same deviation.
 TEST(CadStrips, NonGeodesicStripsAreVisiblyCurved) {
-  const CadExport geo = buildExport(cylinderWeb(24, 7, 1.0), opts(false, true));
-  const CadExport cad = buildExport(heightFieldWeb(10, 0.1, true), opts(false, true));
+  const lattice::Web web = heightFieldWeb(10, 0.1, true);
+  const CadExport cad = buildExport(web, opts(false, true));
   ASSERT_EQ(cad.strips.size(), 10u);
-  double worst = 0, geoWorst = 0;
-  for (const Strip& s : geo.strips) geoWorst = std::max(geoWorst, s.straightnessError);
+  double worst = 0;
   for (const Strip& s : cad.strips) {
     EXPECT_TRUE(valid(s.face));
-    worst = std::max(worst, s.straightnessError);
-    expectStraightBand(s, 0.04, cad.set.members[s.member].length);
+    const Member& m = cad.set.members[s.member];
+    ASSERT_EQ(m.family, 2);
+    const Eigen::RowVector3d a = web.V.row(m.vertices.front()), b = web.V.row(m.vertices.back());
+    ASSERT_NEAR(a.y(), b.y(), 1e-12);  // an L2 line: y constant
+    const double measured = measureBand(s).straightness;
+    const double predicted = predictedStraightness(a.y(), a.x(), b.x());
+    worst = std::max(worst, measured);
+    // The web's vertex normals stand in for the exact ones: within 3% inside; on the two border
+    // rows they are one-sided (only the triangles on one side), within 25% there.
+    const bool border = m.index == 0 || m.index == 9;
+    EXPECT_NEAR(measured, predicted, (border ? 0.25 : 0.03) * predicted) << s.name;
+    EXPECT_NEAR(s.straightnessError, measured, 0.05 * measured + 1e-9) << s.name;
+    expectStraightBand(s, 0.04, m.length);
   }
-  EXPECT_GT(worst, 100 * geoWorst);
+  std::cout << "non-geodesic strips: worst centre-line deviation " << worst << "\n";
+  EXPECT_GT(worst, 1e-4);  // far above the 1e-5 * length of the geodesic strips
 }
 
 // Faces of the tri-hex arrangement: triangles of the lattice joined across edges that are on
@@ -493,7 +565,7 @@ TEST(CadFiles, StepAndIgesRoundTrip) {
   ASSERT_EQ(iv.size(), vols.size());
   for (size_t k = 0; k < iv.size(); ++k) EXPECT_NEAR(iv[k], vols[k], 1e-4 * vols[k]);
 
-  // Layout: every profile flat on z in [0, thickness], inside its sheet, no overlaps.
+  // Layout: every profile flat on z in [0, thickness], inside its sheet, no two overlapping.
   const StepContent lay = readStep(tmp / "out" / "layout.step");
   EXPECT_TRUE(valid(lay.shape));
   EXPECT_EQ(count(lay.shape, TopAbs_SOLID), ribs);
@@ -502,6 +574,8 @@ TEST(CadFiles, StepAndIgesRoundTrip) {
     EXPECT_TRUE(lay.named.count(r.name)) << r.name;
     EXPECT_NE(svg.find(">" + r.name + "<"), std::string::npos);
   }
+  using Box2 = std::array<double, 4>;  // x0, y0, x1, y1
+  std::vector<Box2> solidBoxes;
   for (TopExp_Explorer e(lay.shape, TopAbs_SOLID); e.More(); e.Next()) {  // placed instances
     Bnd_Box box;
     BRepBndLib::AddOptimal(e.Current(), box, false);
@@ -511,18 +585,42 @@ TEST(CadFiles, StepAndIgesRoundTrip) {
     EXPECT_NEAR(z1, 0.01, 1e-6);
     EXPECT_GE(x0, 0);
     EXPECT_LE(x1, cad.layout.sheetWidth + 1e-7);
+    solidBoxes.push_back({x0, y0, x1, y1});
   }
   const Layout& L = cad.layout;
+  ASSERT_EQ(L.placements.size(), cad.ribs.size() + cad.strips.size());  // every rib and strip
+  std::vector<Box2> outlineBoxes;
   for (size_t a = 0; a < L.placements.size(); ++a) {
     const Placement& p = L.placements[a];
+    Box2 b = {1e300, 1e300, -1e300, -1e300};
     for (const auto& poly : p.outline)
       for (const auto& q : poly) {
         EXPECT_GE(q[0], L.margin - 1e-9);
         EXPECT_LE(q[0], L.sheetWidth - L.margin + 1e-9);
         EXPECT_GE(q[1] - p.sheet * L.sheetPitch, L.margin - 1e-9);
         EXPECT_LE(q[1] - p.sheet * L.sheetPitch, L.sheetHeight - L.margin + 1e-9);
+        b = {std::min(b[0], q[0]), std::min(b[1], q[1]), std::max(b[2], q[0]),
+             std::max(b[3], q[1])};
       }
+    outlineBoxes.push_back(b);
   }
+  // No overlaps, pairwise: the plan boxes of the rib solids read back from layout.step, and
+  // those of every placed outline (ribs and strips), are disjoint (up to the 1e-7 shape
+  // tolerance), so the profiles inside them are too.
+  const auto disjoint = [](const Box2& a, const Box2& b, double tol) {
+    return a[2] <= b[0] + tol || b[2] <= a[0] + tol || a[3] <= b[1] + tol || b[3] <= a[1] + tol;
+  };
+  ASSERT_EQ(solidBoxes.size(), static_cast<size_t>(ribs));
+  for (size_t a = 0; a < solidBoxes.size(); ++a)
+    for (size_t b = a + 1; b < solidBoxes.size(); ++b)
+      EXPECT_TRUE(disjoint(solidBoxes[a], solidBoxes[b], 2e-7)) << "solids " << a << ", " << b;
+  const auto nameOf = [&](size_t a) {
+    return cad.layoutItems[static_cast<size_t>(L.placements[a].item)].name;
+  };
+  for (size_t a = 0; a < outlineBoxes.size(); ++a)
+    for (size_t b = a + 1; b < outlineBoxes.size(); ++b)
+      EXPECT_TRUE(disjoint(outlineBoxes[a], outlineBoxes[b], 1e-9))
+          << nameOf(a) << " and " << nameOf(b);
 }
 
 TEST(CadFiles, ModelUnitsAreDeclared) {

@@ -7,6 +7,20 @@
 
 namespace hexweb::io::cad::testing {
 
+// The height field of heightFieldWeb and its partial derivatives.
+inline double heightField(double x, double y) {
+  return 0.25 * std::sin(1.1 * x + 0.3) * std::cos(0.7 * y) + 0.08 * x * y;
+}
+inline double heightFieldX(double x, double y) {
+  return 0.275 * std::cos(1.1 * x + 0.3) * std::cos(0.7 * y) + 0.08 * y;
+}
+inline double heightFieldY(double x, double y) {
+  return -0.175 * std::sin(1.1 * x + 0.3) * std::sin(0.7 * y) + 0.08 * x;
+}
+inline double heightFieldXX(double x, double y) {
+  return -0.3025 * std::sin(1.1 * x + 0.3) * std::cos(0.7 * y);
+}
+
 // A parallelogram lattice n x n on the height field z = f(x, y), projected vertically: every
 // lattice line is straight in plan, so every polyline lies exactly in a vertical plane
 // (info.plane is that plane, property "planar"; family 2 is "geodesic" when
@@ -17,9 +31,7 @@ inline lattice::Web heightFieldWeb(int n, double edge = 0.1, bool family2Geodesi
   const int nv = w.lattice.numVertices();
   w.V.resize(nv, 3);
   const double s3 = std::sqrt(3.0) / 2;
-  const auto f = [](double x, double y) {
-    return 0.25 * std::sin(1.1 * x + 0.3) * std::cos(0.7 * y) + 0.08 * x * y;
-  };
+  const auto f = heightField;
   for (int v = 0; v < nv; ++v) {
     const auto ij = w.lattice.ij(v);
     const double x = edge * (ij.i + 0.5 * ij.j), y = edge * s3 * ij.j;

@@ -1,2 +1,3 @@
 hexweb_add_test(test_analysis SOURCES analysis_test.cpp LIBS hexweb_analysis)
 hexweb_add_test(test_quality SOURCES quality_test.cpp LIBS hexweb_analysis hexweb_reference)
+hexweb_add_test(test_oracles SOURCES oracle_test.cpp LIBS hexweb_analysis hexweb_reference)

@@ -44,27 +44,38 @@ TEST(Dof, ThreeGeodesicFamiliesLeaveBoundaryCoordinates) {
 }
 
 // Sec. 3.1: C_planar = #vertices - 3 #planes over polylines with more than 3 vertices, and three
-// planar families leave at least 3 d.o.f. per plane.
+// planar families leave at least 3 d.o.f. per plane. Counted from the hexagon's shape, not from
+// the lattice code: hexagon(s) (|i|, |j|, |i+j| <= s-1) has 3s²-3s+1 vertices and, in each
+// family, 2s-1 polylines; the one with index k has 2s-1-|k| vertices.
 TEST(Dof, PlanarFamilies) {
-  const auto L = lattice::Lattice::hexagon(9);
+  const int s = 9;
+  const auto L = lattice::Lattice::hexagon(s);
+  const long V = 3L * s * s - 3 * s + 1;  // 217
+  ASSERT_EQ(L.numVertices(), V);
   const auto d =
       analysis::countDof(L, {{1, "planar", 1, 0}, {2, "planar", 1, 0}, {3, "planar", 1, 0}});
-  long expected = 0, planes = 0;
-  for (int r = 1; r <= 3; ++r)
-    for (const auto& pl : L.polylines(r))
-      if (pl.vertices.size() > 3) expected += static_cast<long>(pl.vertices.size()) - 3, ++planes;
-  EXPECT_EQ(d.conditions(), expected);
-  EXPECT_GE(d.remaining(), 3 * planes);
-  // Circular: 2(n-3) per polyline; vertical n-2.
+  // Every polyline has at least s = 9 > 3 vertices: per family C = #V - 3(2s-1).
+  const long planesPerFamily = 2 * s - 1;
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(d.lines[r].conditions, V - 3 * planesPerFamily) << "L" << r + 1;
+    EXPECT_EQ(d.lines[r].polylines, planesPerFamily) << "L" << r + 1;
+  }
+  EXPECT_EQ(d.variables, 3 * V);
+  EXPECT_EQ(d.conditions(), 3 * (V - 3 * planesPerFamily));  // 498
+  // With no polyline below 4 vertices the paper's bound 3·#planes is met with equality.
+  EXPECT_EQ(d.remaining(), 3 * 3 * planesPerFamily);  // 153
+  // Circular (2(n-3) per polyline) on L1 every 4th from 0: indices -8, -4, 0, 4, 8 with
+  // 9, 13, 17, 13, 9 vertices: 2·(6 + 10 + 14 + 10 + 6) = 92. Vertical (n-2) on L2 every 2nd
+  // from 1: indices ±1, ±3, ±5, ±7 with 16, 14, 12, 10 vertices: 2·(14 + 12 + 10 + 8) = 88.
   const auto c = analysis::countDof(L, {{1, "circular", 4, 0}, {2, "vertical", 2, 1}});
-  long circ = 0, vert = 0;
-  for (const auto& pl : L.polylines(1))
-    if (lattice::selectsIndex(pl.index, 4, 0) && pl.vertices.size() > 3)
-      circ += 2 * (static_cast<long>(pl.vertices.size()) - 3);
-  for (const auto& pl : L.polylines(2))
-    if (lattice::selectsIndex(pl.index, 2, 1)) vert += static_cast<long>(pl.vertices.size()) - 2;
-  EXPECT_EQ(c.lines[0].conditions, circ);
-  EXPECT_EQ(c.lines[1].conditions, vert);
+  EXPECT_EQ(c.lines[0].conditions, 92);
+  EXPECT_EQ(c.lines[0].polylines, 5);
+  EXPECT_EQ(c.lines[1].conditions, 88);
+  EXPECT_EQ(c.lines[1].polylines, 8);
+  // Short polylines add nothing: a 3 x 3 parallelogram's L1 polylines have 3 vertices.
+  const auto p = analysis::countDof(lattice::Lattice::parallelogram(3, 3), {{1, "planar", 1, 0}});
+  EXPECT_EQ(p.lines[0].conditions, 0);
+  EXPECT_EQ(p.lines[0].polylines, 0);
 }
 
 TEST(Quality, FiguresOfAKnownWeb) {

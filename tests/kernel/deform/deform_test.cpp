@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <random>
 
@@ -110,9 +112,18 @@ TEST(Deformation, WeightsFollowOmegaOfDelta) {
     for (size_t i = 1; i < w.size(); ++i) lo = std::min(lo, w[i]), hi = std::max(hi, w[i]);
     EXPECT_NEAR(lo, o.beta * o.beta, 1e-15);
     EXPECT_NEAR(hi, o.alpha * o.alpha, 1e-15);
-    // Auxiliary points lie in the domain (7×7 grid clipped to w = c−u−v in [0, 1]).
-    EXPECT_GT(def.allTargets().size(), 20u);
-    EXPECT_LT(def.allTargets().size(), 50u);
+    // Auxiliary points: the 7×7 grid (u, v) = (a/6, b/6) of the domain box [0, 1]², kept where
+    // w = 1.5 − u − v lies in [0, 1], i.e. 3 <= a + b <= 9. Left out: a + b <= 2 (1 + 2 + 3
+    // nodes) and a + b >= 10 (3 + 2 + 1 nodes), so 49 − 12 = 37 after the one dragged target.
+    ASSERT_EQ(def.allTargets().size(), 1u + 37u);
+    for (size_t i = 1; i < def.allTargets().size(); ++i) {
+      const auto& uv = def.allTargets()[i].uv;
+      const double a = 6 * uv[0], b = 6 * uv[1];
+      EXPECT_NEAR(a, std::round(a), 1e-12);
+      EXPECT_NEAR(b, std::round(b), 1e-12);
+      EXPECT_GE(std::round(a) + std::round(b), 3.0);
+      EXPECT_LE(std::round(a) + std::round(b), 9.0);
+    }
   }
 }
 
@@ -171,8 +182,35 @@ TEST(Deformation, ConstraintsBindWhenTheTargetWouldCreatePointsAtInfinity) {
             << " of bbox, min sign*det " << R.minSignedDet << " eps " << def.epsilon() << "\n";
 }
 
+// The Cor. 4 triples of fig5Web, counted from its curves rather than by Cor4Constraints: each
+// curve is cubic with knots {0, 0.5, 1} (multiplicities 4, 1, 4) and 5 poles, so 4 pole
+// differences whose quadratic B-splines have supports [0, .5], [0, 1], [0, 1], [.5, 1]; every
+// box of three supports meets the plane u + v + w = 1.5 of the domain, so all 4³ = 64 count.
+constexpr int kFig5Triples = 64;
+
+// Triples whose initial sign·det(Δp_j¹, Δp_k², Δp_l³), computed here from the poles, is at most
+// `factor` times the smallest: those screening passes to SLSQP in the first round.
+int tightestTriples(const PlanarWebSurface& W, double factor) {
+  std::vector<double> d;
+  for (int j = 0; j + 1 < W.curve(0).numPoles(); ++j)
+    for (int k = 0; k + 1 < W.curve(1).numPoles(); ++k)
+      for (int l = 0; l + 1 < W.curve(2).numPoles(); ++l) {
+        Eigen::Matrix3d M;
+        M << W.curve(0).difference(j), W.curve(1).difference(k), W.curve(2).difference(l);
+        d.push_back(M.determinant());
+      }
+  EXPECT_EQ(static_cast<int>(d.size()), kFig5Triples);
+  const double sign = d[0] > 0 ? 1.0 : -1.0;  // Cor. 4 holds: one sign throughout
+  double lo = sign * d[0];
+  for (double x : d) lo = std::min(lo, sign * x);
+  return static_cast<int>(
+      std::count_if(d.begin(), d.end(), [&](double x) { return sign * x <= factor * lo; }));
+}
+
 // Screening to the tightest triples only: left-out triples the result violates are added and
-// the solve repeated, so every triple holds at the result.
+// the solve repeated, so every triple holds at the result. Screening must actually leave
+// triples out: a small drag is solved with exactly the tightest triples in one round, and the
+// huge drag needs more rounds with more triples, but still fewer than all 64.
 TEST(Deformation, ScreenedConstraintsStillHoldEverywhere) {
   const PlanarWebSurface W = planar::testing::fig5Web();
   const auto D = W.fullDomain();
@@ -180,6 +218,20 @@ TEST(Deformation, ScreenedConstraintsStillHoldEverywhere) {
   Options o;
   o.screening = 1.0;
   o.fairingSamples = {20, 20};
+  const int tightest = tightestTriples(W, o.screening);
+  ASSERT_GE(tightest, 1);
+  ASSERT_LT(tightest, kFig5Triples);
+  {
+    const Deformation def(W, D, {dragNormal(W, 0.5, 0.5, 0.02 * size)}, o);
+    EXPECT_EQ(def.constraints().size(), kFig5Triples);
+    Summary S;
+    const PlanarWebSurface out = def.solve(&S);
+    EXPECT_TRUE(def.constraints().report(out.poleVector()).satisfied);
+    EXPECT_TRUE(S.constraintsSatisfied);
+    EXPECT_EQ(S.numConstraints, kFig5Triples);
+    EXPECT_EQ(S.rounds, 1) << S.message;
+    EXPECT_EQ(S.activeConstraints, tightest) << S.message;
+  }
   const Deformation def(W, D, {dragNormal(W, 0.5, 0.5, 3.0 * size)}, o);
   Summary S;
   const PlanarWebSurface out = def.solve(&S);
@@ -187,9 +239,13 @@ TEST(Deformation, ScreenedConstraintsStillHoldEverywhere) {
   EXPECT_TRUE(R.satisfied);
   EXPECT_GE(R.minSignedDet, def.epsilon() * (1 - 1e-6)) << S.message;
   EXPECT_TRUE(S.constraintsSatisfied);
-  EXPECT_LE(S.activeConstraints, S.numConstraints);
+  EXPECT_EQ(S.numConstraints, kFig5Triples);
+  EXPECT_GT(S.rounds, 1) << S.message;
+  EXPECT_GT(S.activeConstraints, tightest) << "left-out triples were added";
+  EXPECT_LT(S.activeConstraints, kFig5Triples) << "screening left triples out";
   std::cout << "screened: " << S.rounds << " rounds, " << S.activeConstraints << " of "
-            << S.numConstraints << " triples passed to SLSQP, " << S.message << "\n";
+            << S.numConstraints << " triples passed to SLSQP (" << tightest
+            << " in the first round), " << S.message << "\n";
 }
 
 TEST(Deformation, BadInputIsRejected) {

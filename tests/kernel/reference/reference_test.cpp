@@ -10,6 +10,7 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -197,8 +198,22 @@ TEST(TriangleMeshIndex, LineHitsMatchBruteForce) {
     if (!hit) continue;
     ++hits;
     EXPECT_NEAR((hit->point - p).norm(), best, 1e-12);
-    // The hit lies on the line and on the surface z = bumpy(x, y) up to the mesh error.
+    // The hit lies on the line and on the mesh: at the height of the grid's piecewise-linear
+    // interpolant, computed here from the grid layout (cell (i, j) split along its diagonal from
+    // (i, j) to (i+1, j+1)); hence on z = bumpy(x, y) up to the interpolation error, at most
+    // M·h² for linear interpolation on triangles of diameter √2·h, M >= |Hessian of bumpy|
+    // (Frobenius bound sqrt(1.8² + 0.8² + 2·1.2²) = 2.6).
     EXPECT_LT((hit->point - p).cross(d).norm(), 1e-12);
+    const double h = 0.2, x = hit->point.x(), y = hit->point.y();
+    const int i = std::clamp(static_cast<int>(std::floor(x / h)), 0, 19),
+              j = std::clamp(static_cast<int>(std::floor(y / h)), 0, 19);
+    const double s = x / h - i, t = y / h - j;
+    const double z00 = bumpy(i * h, j * h), z10 = bumpy((i + 1) * h, j * h),
+                 z01 = bumpy(i * h, (j + 1) * h), z11 = bumpy((i + 1) * h, (j + 1) * h);
+    const double zLin =
+        s >= t ? z00 + s * (z10 - z00) + t * (z11 - z10) : z00 + t * (z01 - z00) + s * (z11 - z01);
+    EXPECT_NEAR(hit->point.z(), zLin, 1e-12) << q;
+    EXPECT_LE(std::abs(hit->point.z() - bumpy(x, y)), 2.6 * h * h) << q;
   }
   EXPECT_GT(hits, 200);
   // A vertical line through a vertex shared by six triangles still hits.

@@ -149,7 +149,7 @@ TEST(CurveOnWeb, JacobianMatchesFiniteDifferences) {
     terms::CurveOnWebTerm t(lattice::triangleMatrix(L), testSamples());
     // Closest points and their directions fixed at the configuration, as the solver does.
     t.update(x.data());
-    EXPECT_LT(test::maxJacobianError(t, x), 1e-7) << "seed " << seed;
+    EXPECT_TRUE(test::jacobianMatches(t, x, 1e-7)) << "seed " << seed;
     // The in-plane rows are active exactly for the samples off the web.
     std::vector<double> r(3), J(27, std::nan(""));
     int border = 0, interior = 0;

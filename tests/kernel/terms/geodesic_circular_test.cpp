@@ -2,6 +2,7 @@
 // differences, exact zeros on known geodesic webs and circles, and optimization behaviour.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -13,6 +14,7 @@
 #include "kernel/terms/circular.h"
 #include "kernel/terms/geodesic.h"
 #include "tests/kernel/jacobian_check.h"
+#include "tests/oracles.h"
 
 using namespace hexweb;
 
@@ -146,16 +148,21 @@ TEST(GeodesicTerm, JacobianEachFamily) {
   solve::Problem pb(randomPositions(L, 11, 0.2));
   for (int r = 1; r <= 3; ++r) {
     terms::GeodesicTerm t(L, r, all(L, r), 1.3);
-    ASSERT_GT(t.numBlocks(), 0);
-    EXPECT_EQ(t.numResiduals(), t.summands());
+    // hexagon(5)'s interior vertices form hexagon(4): 3·4² − 3·4 + 1 = 37, each on one polyline
+    // of family r: one block of one residual (eq. 10) per interior vertex, and one summand of
+    // the normalized weight per residual (paper Fig. 11 caption).
+    ASSERT_EQ(t.numBlocks(), 37);
+    EXPECT_EQ(t.numResiduals(), 37);
+    EXPECT_EQ(t.summands(), 37);
     for (unsigned seed : {1u, 2u, 3u})
-      EXPECT_LT(test::maxJacobianError(t, randomized(pb.x(), seed, 0.15)), 1e-6) << "family " << r;
+      EXPECT_TRUE(test::jacobianMatches(t, randomized(pb.x(), seed, 0.15), 1e-6)) << "family " << r;
   }
   terms::GeodesicAllTerm all3(L, 1.3);
-  EXPECT_EQ(all3.numBlocks(), L.numInterior());
-  EXPECT_EQ(all3.summands(), 3 * L.numInterior());
+  EXPECT_EQ(all3.numBlocks(), 37);
+  EXPECT_EQ(all3.numResiduals(), 3 * 37);
+  EXPECT_EQ(all3.summands(), 3 * 37);
   for (unsigned seed : {4u, 5u})
-    EXPECT_LT(test::maxJacobianError(all3, randomized(pb.x(), seed, 0.15)), 1e-6);
+    EXPECT_TRUE(test::jacobianMatches(all3, randomized(pb.x(), seed, 0.15), 1e-6));
 }
 
 TEST(GeodesicTerm, JacobianNearCollinearStaysFinite) {
@@ -173,7 +180,7 @@ TEST(GeodesicTerm, JacobianNearCollinearStaysFinite) {
   std::vector<double> r(1), J(21);
   t.evaluateBlock(0, x.data(), r.data(), J.data());
   for (double j : J) EXPECT_TRUE(std::isfinite(j));
-  EXPECT_LT(test::maxJacobianError(t, toStd(x), 1e-8), 1e-4);
+  EXPECT_TRUE(test::jacobianMatches(t, toStd(x), 1e-4, 1e-8));
 }
 
 // A collapsed edge (a ring neighbour on top of the vertex, as a projection onto a surface's
@@ -248,10 +255,18 @@ TEST(GeodesicTerm, ResidualMatchesGeodesicCurvatureAndAllForm) {
       double g;
       t.evaluateBlock(b, pb.x().data(), &g, nullptr);
       res[r - 1][v] = g;
+      // Eq. 10 with the ring angles of the test oracle (tests/oracles.h, Kahan's formula):
+      // g·e = θ₊ − θ₋ with θ₊ = ω_r + ω_{r+1} + ω_{r+2}; and the reported κg is
+      // |θ₊ − θ₋| / (|e_r| + |e_{r+3}|).
       const auto ring = L.ring(v);
-      const double len =
-          (V.row(ring[r - 1]) - V.row(v)).norm() + (V.row(ring[r + 2]) - V.row(v)).norm();
-      EXPECT_NEAR(analysis::geodesicCurvature(L, V, v, r), std::abs(g) * e / len, 1e-12);
+      std::array<Eigen::Vector3d, 6> ed;
+      for (int k = 0; k < 6; ++k) ed[k] = (V.row(ring[k]) - V.row(v)).transpose();
+      double plus = 0.0, minus = 0.0;
+      for (int k = 0; k < 3; ++k)
+        plus += oracle::angle(ed[(r - 1 + k) % 6], ed[(r + k) % 6]),
+            minus += oracle::angle(ed[(r + 2 + k) % 6], ed[(r + 3 + k) % 6]);
+      EXPECT_NEAR(g * e, plus - minus, 1e-12);
+      EXPECT_NEAR(analysis::geodesicCurvature(L, V, v, r), oracle::kappaG(ed, r), 1e-12);
     }
   }
   // (10) for family r is a signed sum of the three ω_i − ω_{i+3}: a1+a2+a3, a2+a3−a1, a3−a1−a2.
@@ -311,11 +326,11 @@ TEST(CircularTerm, Jacobian) {
   EXPECT_EQ(t.numBlocks(), t.summands() + t.numCircles());
   // Random aux variables too: q off the unit sphere, b off the Pratt constraint.
   for (unsigned seed : {1u, 2u, 3u})
-    EXPECT_LT(test::maxJacobianError(t, randomized(pb.x(), seed, 0.2)), 1e-6);
+    EXPECT_TRUE(test::jacobianMatches(t, randomized(pb.x(), seed, 0.2), 1e-6));
   // The normalization blocks alone (quaternion and Pratt rows).
   std::vector<double> x = randomized(pb.x(), 9, 0.5);
   for (int b = t.summands(); b < t.numBlocks(); ++b) EXPECT_EQ(t.rows(b), 2);
-  EXPECT_LT(test::maxJacobianError(t, x), 1e-6);
+  EXPECT_TRUE(test::jacobianMatches(t, x, 1e-6));
 }
 
 TEST(CircularTerm, ProjectKeepsTheCircle) {
