@@ -271,13 +271,69 @@ TEST(ReferenceIo, StepEdgesAreChainedIntoOneCurve) {
 
 const fs::path kModels = fs::path(HEXWEB_SOURCE_DIR) / "models" / "surfaces";
 
+// The closed-form fields the bundled surfaces were made from (apps/models/make_models.cpp, the
+// models' specification), (s, t) in [-1, 1]²: the oracle for what the readers must return.
+using Field = Vector3d (*)(double, double);
+Vector3d towerTopField(double s, double t) {
+  const double dx = s * std::sqrt(1.0 - 0.5 * t * t), dy = t * std::sqrt(1.0 - 0.5 * s * s);
+  const double x1 = 0.45 * s + 0.55 * dx, y1 = 0.45 * t + 0.55 * dy;
+  const double r2 = x1 * x1 + y1 * y1;
+  const double lobe = x1 * x1 * x1 - 3.0 * x1 * y1 * y1;
+  const double grow = 1.0 + 0.07 * lobe;
+  const double a = 0.45 * r2, c = std::cos(a), sn = std::sin(a);
+  const double q = r2 / 1.42;
+  return {13.0 * grow * (c * x1 - sn * y1), 13.0 * grow * (sn * x1 + c * y1),
+          14.0 * (1.0 - 0.7 * q - 0.3 * q * q) + 2.5 * lobe * (1.0 - q) +
+              2.0 * (x1 - 0.3) * y1 * (1.0 - q)};
+}
+Vector3d domeField(double s, double t) {
+  return {10.0 * s, 10.0 * t, 4.0 * (1.0 - 0.45 * (s * s + 0.8 * t * t)) + 0.3 * s};
+}
+Vector3d saddleField(double s, double t) {
+  return {10.0 * s, 10.0 * t, 2.5 * (s * s - t * t) + 0.5 * s * t};
+}
+Vector3d waveField(double s, double t) {
+  return {10.0 * s, 8.0 * t, 0.8 * std::sin(2.2 * s + 0.5) * std::cos(1.7 * t) + 0.3 * s * t};
+}
+Vector3d hillField(double s, double t) {
+  return {10.0 * s, 10.0 * t, 5.0 * std::exp(-2.0 * (s * s + (t - 0.1) * (t - 0.1))) + 0.5 * t};
+}
+// The field's bounding box, sampled at 401 x 401 (s, t).
+std::pair<Vector3d, Vector3d> fieldBox(Field f) {
+  Vector3d lo = Vector3d::Constant(1e300), hi = -lo;
+  for (int i = 0; i <= 400; ++i)
+    for (int j = 0; j <= 400; ++j) {
+      const Vector3d p = f(-1.0 + i / 200.0, -1.0 + j / 200.0);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  return {lo, hi};
+}
+
 TEST(ReferenceIo, BundledModelsLoad) {
-  for (const char* name : {"tower_top.step", "dome.igs", "saddle.obj", "wave.stl", "hill.ply"}) {
+  const std::pair<const char*, Field> models[] = {{"tower_top.step", towerTopField},
+                                                  {"dome.igs", domeField},
+                                                  {"saddle.obj", saddleField},
+                                                  {"wave.stl", waveField},
+                                                  {"hill.ply", hillField}};
+  for (const auto& [name, field] : models) {
     SCOPED_TRACE(name);
     const reference::Surface s = readSurface(kModels / name);
-    EXPECT_GT(s.area(), 100.0);
-    EXPECT_GT(s.bboxDiagonal(), 20.0);
-    EXPECT_LT(s.bboxDiagonal(), 50.0);
+    // The surface's box is the field's: the CAD files interpolate it on a 25 x 25 grid and the
+    // meshes sample it, so the extents agree to 1.25 cm or better on 20-45 m (measured).
+    const auto [lo, hi] = fieldBox(field);
+    const Eigen::MatrixX3d& V = s.vertices();
+    const Vector3d vlo = V.colwise().minCoeff(), vhi = V.colwise().maxCoeff();
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(vlo[k], lo[k], 0.02) << "axis " << k;
+      EXPECT_NEAR(vhi[k], hi[k], 0.02) << "axis " << k;
+    }
+    EXPECT_NEAR(s.bboxDiagonal(), (hi - lo).norm(), 0.02);
+    // The area is at least the footprint's (the surfaces are height fields over it but the
+    // tower top's twisted, rounded footprint: there at least its inscribed disc of radius 13·0.9).
+    EXPECT_GT(s.area(), std::string(name) == "tower_top.step"
+                            ? M_PI * 11.7 * 11.7
+                            : (hi.x() - lo.x()) * (hi.y() - lo.y()));
     const auto boundary = surfaceBoundary(s);
     EXPECT_TRUE(boundary.closed());
     EXPECT_EQ(s.boundaryLoops().size(), 1u);
@@ -296,13 +352,12 @@ TEST(ReferenceIo, TowerTopIsExactAndTheRightSize) {
   const reference::Surface s = readSurface(file);
   ASSERT_TRUE(s.isExact());
   const Eigen::MatrixX3d& V = s.vertices();
+  // Its size is the closed-form field's (make_models.cpp), to 1.1 cm (measured).
   const Vector3d size = V.colwise().maxCoeff() - V.colwise().minCoeff();
-  EXPECT_GT(size.x(), 26.0);
-  EXPECT_LT(size.x(), 36.0);
-  EXPECT_GT(size.y(), 26.0);
-  EXPECT_LT(size.y(), 36.0);
-  EXPECT_GT(size.z(), 6.0);
-  EXPECT_LT(size.z(), 16.0);
+  const auto [lo, hi] = fieldBox(towerTopField);
+  EXPECT_NEAR(size.x(), hi.x() - lo.x(), 0.02);
+  EXPECT_NEAR(size.y(), hi.y() - lo.y(), 0.02);
+  EXPECT_NEAR(size.z(), hi.z() - lo.z(), 0.02);
   // The free boundary of the STEP face, read as a boundary curve, is the surface's boundary.
   const auto fromFile = readBoundary(file);
   const auto fromMesh = surfaceBoundary(s);
