@@ -1,5 +1,7 @@
 #include "io/reference_io.h"
 
+#include <unistd.h>
+
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepTools.hxx>
@@ -23,12 +25,14 @@
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -217,6 +221,12 @@ reference::Surface readStl(const fs::path& file) {
   // OCCT's binary reader trusts the triangle count in the header and keeps reading (and
   // allocating) past a wrong one: check it against the file size first. A file that is not
   // 84 + 50 n bytes must be ASCII ("solid" and printable text).
+  fs::path readFrom = file;
+  std::unique_ptr<fs::path, void (*)(fs::path*)> copy(nullptr, [](fs::path* p) {
+    std::error_code ignored;
+    fs::remove(*p, ignored);
+    delete p;
+  });
   {
     std::ifstream in(file, std::ios::binary);
     std::string head(512, '\0');
@@ -238,10 +248,31 @@ reference::Surface readStl(const fs::path& file) {
                      std::to_string(84 + 50 * static_cast<uint64_t>(count)) +
                      " bytes, but it has " + std::to_string(size) +
                      "; and it is not ASCII STL (\"solid\" and text)");
+    // OCCT's ASCII reader compares keywords past the end of a last line that has no newline
+    // and is shorter than the keyword (a heap over-read, found by fuzz_stl under ASan): read a
+    // copy that ends with one.
+    if (!binary && size > 0) {
+      in.clear();
+      in.seekg(-1, std::ios::end);
+      char last = '\n';
+      in.get(last);
+      if (last != '\n') {
+        static std::atomic<int> counter{0};
+        copy.reset(
+            new fs::path(fs::temp_directory_path() / ("hexweb-stl-" + std::to_string(::getpid()) +
+                                                      "-" + std::to_string(counter++) + ".stl")));
+        in.seekg(0);
+        std::ofstream out(*copy, std::ios::binary);
+        out << in.rdbuf() << '\n';
+        out.close();
+        if (!out) fail(file, "cannot make a newline-terminated copy in " + copy->string());
+        readFrom = *copy;
+      }
+    }
   }
   Handle(Poly_Triangulation) tri;
   try {
-    tri = RWStl::ReadFile(file.string().c_str());
+    tri = RWStl::ReadFile(readFrom.string().c_str());
   } catch (const Standard_Failure& e) {
     fail(file, std::string("not a readable STL file: ") + e.GetMessageString());
   }
