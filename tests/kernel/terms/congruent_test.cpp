@@ -15,6 +15,7 @@
 #include "kernel/solve/levenberg_marquardt.h"
 #include "kernel/terms/fairing.h"
 #include "tests/kernel/jacobian_check.h"
+#include "tests/kernel/terms/shape_kept.h"
 
 using namespace hexweb;
 
@@ -58,29 +59,6 @@ std::vector<double> perturbed(const Eigen::VectorXd& x, unsigned seed, double am
   std::vector<double> y(x.data(), x.data() + x.size());
   for (double& v : y) v += u(rng);
   return y;
-}
-
-// Non-degenerate results: every row of family r keeps its length within 10% of the start, and
-// the bounding box (its diagonal and each side) keeps its size within 10%.
-void expectShapeKept(const lattice::Lattice& L, int r, const Eigen::MatrixX3d& start,
-                     const Eigen::MatrixX3d& end) {
-  auto length = [](const lattice::Polyline& pl, const Eigen::MatrixX3d& P) {
-    double l = 0.0;
-    for (size_t k = 1; k < pl.vertices.size(); ++k)
-      l += (P.row(pl.vertices[k]) - P.row(pl.vertices[k - 1])).norm();
-    return l;
-  };
-  for (const auto& pl : L.polylines(r)) {
-    const double l0 = length(pl, start), l1 = length(pl, end);
-    EXPECT_NEAR(l1, l0, 0.1 * l0) << "row " << pl.index;
-  }
-  const Eigen::RowVector3d s0 = start.colwise().maxCoeff() - start.colwise().minCoeff(),
-                           s1 = end.colwise().maxCoeff() - end.colwise().minCoeff();
-  EXPECT_NEAR(s1.norm(), s0.norm(), 0.1 * s0.norm());
-  for (int c = 0; c < 3; ++c)
-    if (s0[c] > 0.1 * s0.norm()) {
-      EXPECT_NEAR(s1[c], s0[c], 0.1 * s0[c]) << "side " << c;
-    }
 }
 
 }  // namespace
