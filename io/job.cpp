@@ -23,8 +23,8 @@ constexpr double kDefaultMargin = 3.0;  // lattice.margin with an on-web boundar
 
 const std::vector<std::string> kDomains = {"footprint", "parallelogram", "hexagon", "triangle",
                                            "cylinder"};
-const std::vector<std::string> kInitMethods = {"project", "closest", "pca-plane", "planar-web",
-                                               "file"};
+const std::vector<std::string> kInitMethods = {"project",    "closest", "pca-plane",
+                                               "planar-web", "file",    "sweep"};
 const std::vector<std::string> kSurfaceExtensions = {".step", ".stp", ".iges", ".igs",
                                                      ".brep", ".obj", ".stl",  ".ply"};
 const std::vector<std::string> kCurveExtensions = {".step", ".stp",  ".iges",
@@ -57,12 +57,18 @@ fs::path resolveFile(const JsonNode& node, const fs::path& baseDir,
 }
 
 bool hasSurface(const JobSpec& job) { return !job.reference.surface.empty(); }
-bool hasBoundaryCurve(const JobSpec& job) { return !job.reference.boundary.empty(); }
+// A boundary curve for the boundary term: reference.boundary, or an evolution's base curve.
+bool hasBoundaryCurve(const JobSpec& job) {
+  return !job.reference.boundary.empty() || job.reference.evolution();
+}
 
 void readReference(const JsonNode& root, const fs::path& baseDir, JobSpec& job) {
   const auto ref = root.find("reference");
-  if (!ref) root.failMissing("reference", "an object with a \"surface\" and/or a \"boundary\"");
-  ref->requireObject({"surface", "boundary", "mesh_tolerance"});
+  if (!ref)
+    root.failMissing("reference",
+                     "an object with a \"surface\" and/or a \"boundary\", or a \"base\" and "
+                     "\"guides\"");
+  ref->requireObject({"surface", "boundary", "mesh_tolerance", "base", "guides"});
   ReferenceSpec& r = job.reference;
   if (const auto s = ref->find("surface"))
     r.surface = resolveFile(*s, baseDir, kSurfaceExtensions, "a surface file");
@@ -79,8 +85,29 @@ void readReference(const JsonNode& root, const fs::path& baseDir, JobSpec& job) 
     }
   }
   if (const auto t = ref->find("mesh_tolerance")) r.meshTolerance = t->toPositive();
-  if (r.surface.empty() && r.boundary.empty())
-    ref->fail("a \"surface\" and/or a \"boundary\"", "neither");
+  // Web evolution (paper Fig. 15): a closed base curve and guide curves, no surface.
+  const auto base = ref->find("base");
+  const auto guides = ref->find("guides");
+  if (base) {
+    if (const auto s = ref->find("surface"))
+      s->fail("no surface with reference.base (an evolution grows from its base curve and guides)",
+              "a surface");
+    if (const auto b = ref->find("boundary"))
+      b->fail("no boundary with reference.base (the base curve is the web's first rim)",
+              "a boundary");
+    r.base = resolveFile(*base, baseDir, kCurveExtensions, "a closed curve file");
+    if (!guides) ref->failMissing("guides", "an array of guide curve files for reference.base");
+  }
+  if (guides) {
+    if (!base)
+      guides->fail("no guides without reference.base (they guide an evolution from a base curve)",
+                   "guides");
+    guides->requireArray(1, "a non-empty array of curve files");
+    for (size_t k = 0; k < guides->size(); ++k)
+      r.guides.push_back(resolveFile((*guides)[k], baseDir, kCurveExtensions, "a curve file"));
+  }
+  if (r.surface.empty() && r.boundary.empty() && r.base.empty())
+    ref->fail("a \"surface\" and/or a \"boundary\", or a \"base\" and \"guides\"", "none");
 }
 
 void readLattice(const JsonNode& root, JobSpec& job) {
@@ -97,7 +124,13 @@ void readLattice(const JsonNode& root, JobSpec& job) {
         "a lattice block");
   lat->requireObject({"domain", "vertices", "edge", "size", "spacing", "margin"});
   LatticeSpec& l = job.lattice;
-  if (const auto d = lat->find("domain")) l.domain = d->toChoice(kDomains);
+  const bool evolution = job.reference.evolution();
+  if (evolution) l.domain = "cylinder";  // an evolution grows a tube from its closed base curve
+  if (const auto d = lat->find("domain")) {
+    l.domain = d->toChoice(kDomains);
+    if (evolution && l.domain != "cylinder")
+      d->fail("\"cylinder\" with reference.base (an evolution is a tube)", d->json().dump());
+  }
 
   const auto vertices = lat->find("vertices");
   const auto edge = lat->find("edge");
@@ -136,16 +169,22 @@ void readLattice(const JsonNode& root, JobSpec& job) {
   std::vector<int> minimum;
   if (l.domain == "parallelogram")
     shape = "[n1, n2] with n1, n2 >= 2", minimum = {2, 2};
+  else if (l.domain == "cylinder" && evolution)
+    shape = "[around] or [around, rows] with around >= 3, rows >= 2", minimum = {3, 2};
   else if (l.domain == "cylinder")
     shape = "[around, rows] with around >= 3, rows >= 2", minimum = {3, 2};
   else
     shape = "[side] with side >= 2", minimum = {2};
   const std::string expected = shape + " for domain " + d;
   if (!size) lat->failMissing("size", expected);
-  if (!size->json().is_array() || size->size() != minimum.size()) size->failValue(expected);
+  // An evolution may leave its rows out: chosen from the guides' height (rows stored as 0).
+  const bool rowsOptional = evolution && size && size->json().is_array() && size->size() == 1;
+  if (!size->json().is_array() || (size->size() != minimum.size() && !rowsOptional))
+    size->failValue(expected);
   l.size.clear();
-  for (size_t k = 0; k < minimum.size(); ++k)
+  for (size_t k = 0; k < size->size(); ++k)
     l.size.push_back((*size)[k].toInt(minimum[k], 1'000'000, expected));
+  if (rowsOptional) l.size.push_back(0);
   long long n = 0;
   const long long s0 = l.size[0];
   if (l.domain == "parallelogram" || l.domain == "cylinder")
@@ -168,7 +207,7 @@ void readLattice(const JsonNode& root, JobSpec& job) {
 void readInit(const JsonNode& root, const fs::path& baseDir, JobSpec& job) {
   InitSpec& init = job.init;
   // Default: project when there is a surface to project onto, else the boundary's PCA plane.
-  init.method = hasSurface(job) ? "project" : "pca-plane";
+  init.method = job.reference.evolution() ? "sweep" : hasSurface(job) ? "project" : "pca-plane";
   const auto in = root.find("init");
   if (in) {
     in->requireObject({"method", "file"});
@@ -192,10 +231,16 @@ void readInit(const JsonNode& root, const fs::path& baseDir, JobSpec& job) {
     return in && in->has("method") ? *in->find("method")
                                    : JsonNode(root.json(), root.file(), "init.method");
   };
+  if (job.reference.evolution() && init.method != "sweep" && init.method != "file")
+    where().fail("\"sweep\" or \"file\" with reference.base (there is no surface to start on)",
+                 "\"" + init.method + "\"");
   if ((init.method == "project" || init.method == "closest") && !hasSurface(job))
     where().fail("a method other than \"" + init.method + "\" (it needs reference.surface)",
                  "\"" + init.method + "\" and no surface");
-  if (init.method == "pca-plane" && !hasBoundaryCurve(job))
+  if (init.method == "sweep" && !job.reference.evolution())
+    where().fail("a method other than \"sweep\" (it needs reference.base and reference.guides)",
+                 "\"sweep\" and no base curve");
+  if (init.method == "pca-plane" && job.reference.boundary.empty())
     where().fail("a method other than \"pca-plane\" (it needs reference.boundary)",
                  "\"pca-plane\" and no boundary");
 }
@@ -363,6 +408,9 @@ void readBoundary(const JsonNode& root, JobSpec& job) {
   if (const auto m = bnd->find("mode")) {
     b.mode = m->toChoice({"closest", "tangent", "on-web"});
     b.modeGiven = true;
+    if (job.reference.evolution() && b.mode == "on-web")
+      m->fail("\"closest\" or \"tangent\" with reference.base (the base curve is the first rim)",
+              "\"on-web\"");
   }
   if (const auto w = bnd->find("weight")) b.weight = w->toPositive();
   if (const auto s = bnd->find("samples")) {
@@ -372,11 +420,24 @@ void readBoundary(const JsonNode& root, JobSpec& job) {
     b.samples = s->toInt(1, kMaxVertices);
   }
   if (const auto t = bnd->find("trim")) {
+    if (job.reference.evolution())
+      t->fail("no trim with reference.base (the web ends at its base curve)",
+              describeJson(t->json()));
     b.trim = t->toBool();
     b.trimGiven = true;
   }
   if (!hasBoundaryCurve(job))
     bnd->fail("no boundary term without reference.boundary", "a boundary block");
+}
+
+void readGuides(const JsonNode& root, JobSpec& job) {
+  const auto g = root.find("guides");
+  if (!g) return;
+  g->requireObject({"weight", "samples"});
+  if (job.reference.guides.empty())
+    g->fail("no guides block without reference.guides", "a guides block");
+  if (const auto w = g->find("weight")) job.guides.weight = w->toPositive();
+  if (const auto s = g->find("samples")) job.guides.samples = s->toInt(2, kMaxVertices);
 }
 
 void readSolver(const JsonNode& root, JobSpec& job) {
@@ -404,9 +465,9 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   }
   if (const auto t = sol->find("targets")) {
     t->requireObject({"max_kappa_g", "planarity", "circularity", "fairness_ii", "fairness_iii",
-                      "proximity", "boundary"});
+                      "proximity", "boundary", "guides"});
     for (const char* f : {"max_kappa_g", "planarity", "circularity", "fairness_ii", "fairness_iii",
-                          "proximity", "boundary"})
+                          "proximity", "boundary", "guides"})
       if (const auto v = t->find(f)) s.targets.emplace_back(f, v->toPositive());
   }
 }
@@ -437,6 +498,10 @@ void chooseDefaults(const JsonNode& root, JobSpec& job) {
   const bool cylinder = job.lattice.domain == "cylinder";
   const bool fromFile = job.init.method == "file" || job.init.method == "planar-web";
   BoundarySpec& b = job.boundary;
+  if (job.reference.evolution() && !b.enabled) {
+    b.enabled = true;
+    chose("boundary", "{}", "an evolution's first rim follows its base curve (reference.base)");
+  }
   if (b.enabled && !b.modeGiven) {
     // A footprint lattice can reach past the curve: the paper's f_bdry (the curve on the web,
     // Sec. 3), which lets the web slide along it; a cylinder's rims are its boundary polylines
@@ -498,11 +563,11 @@ void chooseDefaults(const JsonNode& root, JobSpec& job) {
 
 }  // namespace
 
-int levelsFor(int vertices) {
+int levelsFor(int vertices, int minCoarseVertices) {
   // Each coarser lattice has about a quarter of the vertices; below ~400 a level no longer
   // shapes the web, and the coarsest solve should be cheap. Measured (io/README.md, Defaults).
   int levels = 1;
-  for (long long n = vertices / 4; n >= kMinCoarseVertices && levels < 8; n /= 4) ++levels;
+  for (long long n = vertices / 4; n >= minCoarseVertices && levels < 8; n /= 4) ++levels;
   return levels;
 }
 
@@ -512,7 +577,8 @@ JobSpec parseJob(const std::string& text, const fs::path& file) {
   const JsonNode root(doc, name);
   root.requireFormat(kFormat);
   root.requireObject({"format", "name", "description", "units", "reference", "lattice", "init",
-                      "properties", "fairing", "proximity", "boundary", "solver", "export"});
+                      "properties", "fairing", "proximity", "boundary", "guides", "solver",
+                      "export"});
 
   JobSpec job;
   job.file = fs::absolute(file).lexically_normal();
@@ -533,6 +599,7 @@ JobSpec parseJob(const std::string& text, const fs::path& file) {
   readFairing(root, job);
   readProximity(root, job);
   readBoundary(root, job);
+  readGuides(root, job);
   readSolver(root, job);
   readExport(root, name, job);
   chooseDefaults(root, job);

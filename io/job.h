@@ -34,6 +34,11 @@ struct ReferenceSpec {
   bool boundaryIsSurfaceBoundary = false;
   std::filesystem::path boundaryFile;  // when a file was given
   double meshTolerance = 0.0;          // BRepMesh deflection; 0 = 1e-3 of the bbox diagonal
+  // Web evolution (paper Fig. 15): the closed curve the first rim follows and the curves that
+  // lie on the web; no surface, no boundary then (reference::GuidedSweep).
+  std::filesystem::path base;
+  std::vector<std::filesystem::path> guides;
+  bool evolution() const { return !base.empty(); }
 };
 
 struct LatticeSpec {
@@ -48,9 +53,10 @@ struct LatticeSpec {
 };
 
 struct InitSpec {
-  std::string method = "project";  // "project", "closest", "pca-plane", "planar-web", "file"
-  std::filesystem::path file;      // for "planar-web" and "file"
-  bool methodGiven = false;        // the job set method (else it is chosen, see chooseDefaults)
+  // "project", "closest", "pca-plane", "planar-web", "file", "sweep" (an evolution's start)
+  std::string method = "project";
+  std::filesystem::path file;  // for "planar-web" and "file"
+  bool methodGiven = false;    // the job set method (else it is chosen, see chooseDefaults)
 };
 
 struct PropertySpec {
@@ -94,6 +100,12 @@ struct BoundarySpec {
   int samples = 0;    // closest, on-web: samples of the curve (0 = 4 x boundary vertices)
   bool trim = false;  // the result is the web trimmed to the curve (web-untrimmed.* beside it)
   bool trimGiven = false;
+};
+
+// Web evolution: the guide curves on the web (the on-web boundary term applied inside).
+struct GuidesSpec {
+  double weight = 1.0;
+  int samples = 0;  // per guide (0 = 4 per mean edge length of the start)
 };
 
 struct SolverSpec {
@@ -143,6 +155,7 @@ struct JobSpec {
   std::vector<FairingSpec> fairing;
   ProximitySpec proximity;
   BoundarySpec boundary;
+  GuidesSpec guides;
   SolverSpec solver;
   ExportSpec exportSpec;
   // The defaults chosen for keys the job left out, each "key: value (why)", in the order chosen
@@ -153,7 +166,10 @@ struct JobSpec {
 // Nested iteration levels for a lattice of `vertices` vertices when the job does not set
 // solver.levels: coarsen while the coarser lattice keeps at least kMinCoarseVertices.
 constexpr int kMinCoarseVertices = 400;
-int levelsFor(int vertices);
+// An evolution (reference.base) has no surface holding it: its shape is all in the coarse
+// levels, which still shape it down to ~100 vertices (models/README.md, Fig. 15).
+constexpr int kMinCoarseVerticesEvolution = 100;
+int levelsFor(int vertices, int minCoarseVertices = kMinCoarseVertices);
 
 // Reads and validates a job file; relative paths are resolved against its folder and must exist.
 JobSpec readJob(const std::filesystem::path& file);

@@ -128,6 +128,7 @@ const char* figureLabel(const std::string& name) {
   if (name == "fairness_iii") return "m_fair,III";
   if (name == "proximity") return "m_prox";
   if (name == "boundary") return "m_bdry";
+  if (name == "guides") return "m_guides";
   return name.c_str();
 }
 

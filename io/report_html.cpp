@@ -139,7 +139,8 @@ std::array<std::vector<PolylineFigures>, 3> polylineFigures(
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
                        const reference::Surface* surface, const reference::BoundaryCurve* boundary,
                        const std::string& title, const lattice::Web* untrimmed,
-                       const cad::Repetition* repetition) {
+                       const cad::Repetition* repetition,
+                       const std::vector<const reference::BoundaryCurve*>& guides) {
   const lattice::Lattice& L = web.lattice;
   const Eigen::MatrixX3d& V = web.V;
   const int nv = L.numVertices();
@@ -372,6 +373,10 @@ std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q
                      {"closed", boundary->closed()}};
   else
     d["boundary"] = nullptr;
+  d["guides"] = json::array();
+  for (const auto* g : guides)
+    d["guides"].push_back(
+        {{"points", pointsJson(g->points(), origin, step)}, {"closed", g->closed()}});
 
   // Inside <script>: '<' only occurs in JSON strings, where \u003c means the same.
   std::string data;

@@ -42,10 +42,12 @@ const std::vector<std::array<double, 3>>& heatStops();
 // web it was cut from (same lattice coordinates); its edges that `web` does not have, the margin
 // past the curve, are a layer of their own, off at first. `repetition` (may be null): the
 // repetition classes of the exported members and ribs (io/cad/repetition.h); the page then
-// offers "repetition class" as a colouring and shows each member's classes.
+// offers "repetition class" as a colouring and shows each member's classes. `guides`: curves
+// on the web (an evolution's guide curves), drawn with the boundary curve.
 std::string reportHtml(const lattice::Web& web, const analysis::QualityReport& q,
                        const reference::Surface* surface, const reference::BoundaryCurve* boundary,
                        const std::string& title, const lattice::Web* untrimmed = nullptr,
-                       const cad::Repetition* repetition = nullptr);
+                       const cad::Repetition* repetition = nullptr,
+                       const std::vector<const reference::BoundaryCurve*>& guides = {});
 
 }  // namespace hexweb::io

@@ -11,6 +11,7 @@ src=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d "${TMPDIR:-/tmp}/hexweb-bench-untuned.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 reps=${BENCH_REPS:-5}
+source "$(dirname "$0")/run_medians.sh"
 # A curve nobody tuned for: a rim 26 m across, going up and down 2.5 m twice around.
 python3 - "$work/curve-rim.json" <<'PY'
 import json, math, sys
@@ -35,17 +36,8 @@ job rim "$work/curve-rim.json"
 echo "machine: $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), load $(cut -d' ' -f1 /proc/loadavg)"
 printf '%-12s %6s %10s %10s %11s %10s %10s %6s\n' job '#V' 'wall [s]' 'solve [s]' 'max kappa_g' 'fair II' 'm_bdry' iters
 for name in fig07-curve rim; do
-  walls=() solves=()
-  for ((k = 0; k < reps; ++k)); do
-    rm -rf "$work/out"
-    t0=$(date +%s.%N)
-    "$hexweb" run "$work/$name.json" -o "$work/out" --quiet
-    t1=$(date +%s.%N)
-    walls+=("$(python3 -c "print($t1 - $t0)")")
-    solves+=("$(python3 -c "import json;print(json.load(open('$work/out/quality.json'))['solver']['time_s']['total'])")")
-  done
-  median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-  python3 - "$work/out/quality.json" "$name" "$(median "${walls[@]}")" "$(median "${solves[@]}")" <<'PY'
+  run_medians "$hexweb" "$work/$name.json" "$work/out" "$reps"
+  python3 - "$work/out/quality.json" "$name" "$median_wall" "$median_solve" <<'PY'
 import json, sys
 q = json.load(open(sys.argv[1])); f = q["figures"]
 print("%-12s %6d %10.2f %10.2f %11.4g %10.3g %10.3g %6d" % (sys.argv[2], q["vertices"],

@@ -207,6 +207,22 @@ lattice::Web cylinderWeb(const LoadedJob& lj) {
   return web;
 }
 
+// An evolution's start (paper Fig. 15): ring i of the cylinder lattice is the base curve's copy
+// at height fraction i/(rows-1) along the guides (reference::GuidedSweep), vertex (i,j) at its
+// arc-length fraction (j + i/2)/around (the half step per row keeps the triangles regular).
+lattice::Web sweepWeb(const LoadedJob& lj) {
+  const int around = lj.job.lattice.size[0], rows = lj.job.lattice.size[1];
+  lattice::Web web;
+  web.lattice = lattice::Lattice::cylinder(around, rows);
+  web.V.resize(web.lattice.numVertices(), 3);
+  for (int v = 0; v < web.lattice.numVertices(); ++v) {
+    const lattice::IJ p = web.lattice.ij(v);
+    const double t = static_cast<double>(p.i) / (rows - 1);
+    web.V.row(v) = lj.sweep->point((p.j + 0.5 * p.i) / around, t).transpose();
+  }
+  return web;
+}
+
 }  // namespace
 
 LoadedJob loadJob(const std::filesystem::path& jobFile) {
@@ -225,6 +241,30 @@ LoadedJob loadJob(const std::filesystem::path& jobFile) {
   } else if (!job.reference.boundaryFile.empty()) {
     lj.boundary =
         std::make_unique<reference::BoundaryCurve>(io::readBoundary(job.reference.boundaryFile));
+  }
+  if (job.reference.evolution()) {
+    lj.boundary = std::make_unique<reference::BoundaryCurve>(io::readBoundary(job.reference.base));
+    std::vector<reference::BoundaryCurve> guides;
+    for (const auto& g : job.reference.guides) guides.push_back(io::readBoundary(g));
+    std::vector<const reference::BoundaryCurve*> ptrs;
+    for (const auto& g : guides) ptrs.push_back(&g);
+    try {
+      lj.sweep = std::make_unique<reference::GuidedSweep>(*lj.boundary, ptrs);
+    } catch (const reference::GuideError& e) {
+      const bool base = e.guide < 0;
+      const auto& file = base ? job.reference.base : job.reference.guides[e.guide];
+      inputError(job, base ? "reference.base" : "reference.guides[" + std::to_string(e.guide) + "]",
+                 file.filename().string() + ": " + e.what());
+    }
+    for (size_t k = 0; k < guides.size(); ++k)
+      lj.guides.emplace_back(lj.sweep->guidePart(k), false);
+    if (lj.job.lattice.size[1] == 0) {
+      lj.job.lattice.size[1] = lj.sweep->rowsFor(lj.job.lattice.size[0]);
+      lj.job.chosenDefaults.push_back(
+          "lattice.size rows: " + std::to_string(lj.job.lattice.size[1]) +
+          " (near-equilateral triangles up to the height every guide reaches, " +
+          std::to_string(lj.sweep->height()) + ")");
+    }
   }
   // Master curves of congruent properties; a bad curve file names the job's field too.
   lj.congruenceCurves.resize(job.properties.size());
@@ -262,6 +302,9 @@ lattice::Web initialWeb(const LoadedJob& lj) {
   web.units = job.units;
   if (job.init.method == "file") {
     web = io::readWeb(job.init.file);
+    web.units = job.units;
+  } else if (job.init.method == "sweep") {
+    web = sweepWeb(lj);
     web.units = job.units;
   } else if (job.init.method == "planar-web") {
     // A sampled continuous planar web (hexweb-planar/1): exactly planar polylines to start from.
@@ -340,6 +383,8 @@ analysis::QualityRequest qualityRequest(const LoadedJob& lj) {
   q.boundary = lj.boundary.get();
   q.boundaryOnWeb = lj.job.boundary.enabled && lj.job.boundary.mode == "on-web";
   for (const auto& c : lj.boundaryLoops) q.boundaryCurves.push_back(&c);
+  q.boundaryNearestLoop = lj.job.reference.evolution();
+  for (const auto& g : lj.guides) q.guides.push_back(&g);
   q.proximityReferenceToWeb =
       lj.job.proximity.enabled && lj.job.proximity.mode == "reference-to-web";
   for (size_t k = 0; k < lj.job.properties.size(); ++k) {
@@ -404,7 +449,7 @@ void checkSelections(const io::JobSpec& job, const lattice::Lattice& L) {
 
 // The default stopping rule (solver.stop "figures"): the solve ends when the figures stop
 // improving, not at an iteration count. After every accepted iteration the figures of what the
-// job asks for (κg, planarity, circularity, proximity, boundary, congruence; relative) are
+// job asks for (κg, planarity, circularity, proximity, boundary, guides, congruence; relative) are
 // measured. One
 // still improves while the best of the last kStallPatience iterations is below (1 − kFigureGain)
 // of the best before them and that best is above the figure's floor, a resolution no
@@ -429,7 +474,7 @@ class FigureStall {
     history_.push_back(std::move(f));
     const size_t n = history_.size(), window = static_cast<size_t>(patience_);
     if (n <= window) return false;
-    static constexpr double kFloor[] = {1e-2, 1e-5, 1e-5, 2e-5, 2e-5, 1e-5};
+    static constexpr double kFloor[] = {1e-2, 1e-5, 1e-5, 2e-5, 2e-5, 2e-5, 1e-5};
     for (size_t k = 0; k < history_.back().size(); ++k) {
       double before = std::numeric_limits<double>::infinity(), recent = before;
       for (size_t t = 0; t < n; ++t) {
@@ -446,8 +491,9 @@ class FigureStall {
   }
 
  private:
-  static std::array<const analysis::Figure*, 6> watched(const analysis::QualityReport& q) {
-    return {&q.kappaG, &q.planarity, &q.circularity, &q.proximity, &q.boundary, &q.congruence};
+  static std::array<const analysis::Figure*, 7> watched(const analysis::QualityReport& q) {
+    return {&q.kappaG,   &q.planarity, &q.circularity, &q.proximity,
+            &q.boundary, &q.guides,    &q.congruence};
   }
   int patience_;
   std::vector<std::vector<double>> history_;  // per iterate, the watched figures
@@ -596,8 +642,9 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
       std::vector<std::unique_ptr<solve::Term>> parts;
       int total = 0;
       for (const auto* curve : curves) {
-        const std::vector<int>* loop =
-            &analysis::boundaryLoopFor(L, web.V, *curve, curves.size() > 1);
+        // An evolution's base curve: the rim nearest to it (the first one), not the longest.
+        const std::vector<int>* loop = &analysis::boundaryLoopFor(
+            L, web.V, *curve, curves.size() > 1 || job.reference.evolution());
         std::unique_ptr<solve::Term> t;
         if (job.boundary.mode == "tangent") {
           t = std::make_unique<terms::BoundaryTangentTerm>(*curve, *loop);
@@ -615,6 +662,21 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
         problem.addTerm(std::move(t));
       }
     }
+  }
+  if (!lj.guides.empty()) {
+    // The guides lie on the web: the on-web boundary term applied inside (paper f_bdry, Sec. 3),
+    // one weight w over all the guides' samples.
+    std::vector<Eigen::Vector3d> samples;
+    for (const auto& g : lj.guides) {
+      const int n = job.guides.samples > 0
+                        ? job.guides.samples
+                        : std::max(16, static_cast<int>(4.0 * g.length() / scale));
+      const auto s = g.sampleUniform(n);
+      samples.insert(samples.end(), s.begin(), s.end());
+    }
+    auto term = std::make_unique<terms::CurveOnWebTerm>(F, std::move(samples), "guides");
+    term->setNormalizedWeight(job.guides.weight);
+    problem.addTerm(std::move(term));
   }
 
   solve::Options opt;
@@ -718,8 +780,11 @@ RunResult runJob(const LoadedJob& lj,
 
   // Nested iteration (solver.levels): the chain of coarser lattices, solved coarsest first.
   std::vector<lattice::Lattice> chain{res.initial.lattice};
-  res.levels =
-      job.solver.levels > 0 ? job.solver.levels : io::levelsFor(res.initial.lattice.numVertices());
+  res.levels = job.solver.levels > 0
+                   ? job.solver.levels
+                   : io::levelsFor(res.initial.lattice.numVertices(),
+                                   job.reference.evolution() ? io::kMinCoarseVerticesEvolution
+                                                             : io::kMinCoarseVertices);
   while (static_cast<int>(chain.size()) < res.levels) {
     auto coarse = lattice::coarsen(chain.back());
     if (!coarse || coarse->numVertices() < 64) break;
@@ -850,9 +915,11 @@ void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesys
     out.add("quality-untrimmed.json", io::qualityToJson(r.quality, &r.initialQuality, &r.summary,
                                                         &r.dof, lj.job.name + " (untrimmed)"));
   }
-  out.add("report.html",
-          io::reportHtml(web, q, lj.surface.get(), lj.boundary.get(), lj.job.name,
-                         r.trimmed ? &r.web : nullptr, repetition ? &*repetition : nullptr));
+  std::vector<const reference::BoundaryCurve*> guides;
+  for (const auto& g : lj.guides) guides.push_back(&g);
+  out.add("report.html", io::reportHtml(web, q, lj.surface.get(), lj.boundary.get(), lj.job.name,
+                                        r.trimmed ? &r.web : nullptr,
+                                        repetition ? &*repetition : nullptr, guides));
   std::string md = io::reportMarkdown(q, &r.initialQuality, &r.summary, &r.dof, lj.job.name,
                                       lj.job.file.filename().string(), untrimmed);
   if (repetition) md += io::cad::repetitionMarkdown(*repetition);

@@ -11,6 +11,7 @@
 #include "kernel/analysis/dof.h"
 #include "kernel/analysis/quality.h"
 #include "kernel/lattice/web.h"
+#include "kernel/reference/guided_sweep.h"
 #include "kernel/reference/surface.h"
 #include "kernel/solve/levenberg_marquardt.h"
 
@@ -27,6 +28,10 @@ struct LoadedJob {
   // Per job.properties entry: the master curve of a "congruent" property with a curve file
   // (io::readMasterCurve); null elsewhere ("each-other" included).
   std::vector<std::shared_ptr<const reference::BoundaryCurve>> congruenceCurves;
+  // An evolution (reference.base): `boundary` is the base curve, `sweep` the start's stack of
+  // its copies along the guides, `guides` each guide's part up to the height the web reaches.
+  std::unique_ptr<reference::GuidedSweep> sweep;
+  std::vector<reference::BoundaryCurve> guides;
   double loadSeconds = 0.0;
 };
 

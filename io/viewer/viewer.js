@@ -188,17 +188,24 @@ if (D.surface && D.surface.triangles.length) {
   surface.renderOrder = -1;  // before the web
   scene.add(surface);
 }
+// The boundary curve and the curves on the web (an evolution's guides): one layer.
 let boundary = null;
-if (D.boundary && D.boundary.points.length > 1) {
-  const b = decode(D.boundary.points, D.scale), n = b.length / 3, segs = [];
-  const m = D.boundary.closed ? n : n - 1;
-  for (let s = 0; s < m; ++s) {
-    const a = s, c = (s + 1) % n;
-    segs.push(b[3 * a] - center[0], b[3 * a + 1] - center[1], b[3 * a + 2] - center[2],
-      b[3 * c] - center[0], b[3 * c + 1] - center[1], b[3 * c + 2] - center[2]);
+{
+  const segs = [];
+  for (const curve of [D.boundary, ...(D.guides || [])]) {
+    if (!curve || curve.points.length < 2) continue;
+    const b = decode(curve.points, D.scale), n = b.length / 3;
+    const m = curve.closed ? n : n - 1;
+    for (let s = 0; s < m; ++s) {
+      const a = s, c = (s + 1) % n;
+      segs.push(b[3 * a] - center[0], b[3 * a + 1] - center[1], b[3 * a + 2] - center[2],
+        b[3 * c] - center[0], b[3 * c + 1] - center[1], b[3 * c + 2] - center[2]);
+    }
   }
-  boundary = lineObject(segs, null, 3, 2, 0x7b2d8e);
-  scene.add(boundary);
+  if (segs.length) {
+    boundary = lineObject(segs, null, 3, 2, 0x7b2d8e);
+    scene.add(boundary);
+  }
 }
 
 // The margin past the boundary curve (a trimmed run): the untrimmed web's edges that the

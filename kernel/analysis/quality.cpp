@@ -239,9 +239,10 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
   q.fairnessIII.name = "fairness_iii";
   q.proximity.name = "proximity";
   q.boundary.name = "boundary";
+  q.guides.name = "guides";
   q.congruence.name = "congruence";
   for (Figure* f : {&q.planarity, &q.circularity, &q.fairnessII, &q.fairnessIII, &q.proximity,
-                    &q.boundary, &q.congruence})
+                    &q.boundary, &q.guides, &q.congruence})
     f->scale = 1.0 / D;
 
   double edgeSum = 0.0;
@@ -326,7 +327,8 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
     // one; a cylinder: the rim nearest to it).
     double m = 0.0;
     for (const auto* curve : curves) {
-      const std::vector<int>* loop = &boundaryLoopFor(L, V, *curve, curves.size() > 1);
+      const std::vector<int>* loop =
+          &boundaryLoopFor(L, V, *curve, curves.size() > 1 || request.boundaryNearestLoop);
       for (const auto& x : curve->sampleUniform(request.boundarySamples)) {
         double best = std::numeric_limits<double>::infinity();
         for (size_t k = 0; k < loop->size(); ++k) {
@@ -341,6 +343,12 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
       }
     }
     q.boundary.overall = m;
+  }
+  if (!request.guides.empty() && haveTriangles) {
+    double m = 0.0;
+    for (const auto* g : request.guides)
+      m = std::max(m, maxDistanceToWeb(g->sampleUniform(request.guideSamples)));
+    q.guides.overall = m;
   }
   return q;
 }

@@ -51,6 +51,7 @@ struct QualityReport {
                        // QualityRequest::proximityReferenceToWeb, of its samples to the web)
   Figure boundary;     // max distance of boundary-curve samples to the web boundary (or, with
                        // QualityRequest::boundaryOnWeb, to the web surface)
+  Figure guides;       // max distance of guide-curve samples to the web surface (an evolution)
   // The Fig. 4 triviality test (kernel/planar/triviality.h), where it applies: planes of at
   // least two families. Not a Fig. 11 column: it judges the web, not how well it was solved.
   std::optional<planar::TrivialityReport> triviality;
@@ -62,7 +63,8 @@ struct QualityReport {
   // Some "each other" master was degenerate (see CongruenceDeviation::degenerate).
   bool congruenceDegenerateMaster = false;
   std::vector<const Figure*> figures() const {
-    return {&kappaG, &planarity, &circularity, &fairnessII, &fairnessIII, &proximity, &boundary};
+    return {&kappaG,      &planarity, &circularity, &fairnessII,
+            &fairnessIII, &proximity, &boundary,    &guides};
   }
 };
 
@@ -79,6 +81,12 @@ struct QualityRequest {
   // Several curves (a cylinder's two rims): each is measured against the web's boundary loop
   // nearest to it. Empty: just `boundary`.
   std::vector<const reference::BoundaryCurve*> boundaryCurves;
+  // One curve against the boundary loop nearest to it (by centroid), not the longest loop: an
+  // evolution's base curve and the web's first rim.
+  bool boundaryNearestLoop = false;
+  // Curves that lie on the web (an evolution's guides): each one's samples to the web surface.
+  std::vector<const reference::BoundaryCurve*> guides;
+  int guideSamples = 2000;  // per guide
   // Proximity mode "reference-to-web": samples of the reference to the web surface, instead of
   // the web's vertices to the reference.
   bool proximityReferenceToWeb = false;

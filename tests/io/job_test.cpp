@@ -188,6 +188,48 @@ TEST_F(JobTest, CylinderAndParallelogramSizes) {
   EXPECT_EQ(par.lattice.spacing, 0.5);
 }
 
+// A web evolution (paper Fig. 15): a base curve and guides, no surface. The domain is a cylinder,
+// the start the sweep, the base curve's boundary term on (tangent), rows left to the run.
+TEST_F(JobTest, EvolutionGetsItsDefaults) {
+  dir.write("curves/guide.json", R"({"points": [[1,0,0],[1,0,2]]})");
+  const JobSpec job = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"base": "curves/edge.json", "guides": ["curves/guide.json"]},
+      "lattice": {"size": [24]}, "guides": {"weight": 2, "samples": 50},
+      "properties": [{"family": 1, "property": "horizontal"}]})"));
+  EXPECT_TRUE(job.reference.evolution());
+  EXPECT_EQ(job.reference.base, (dir / "curves/edge.json").lexically_normal());
+  ASSERT_EQ(job.reference.guides.size(), 1u);
+  EXPECT_EQ(job.reference.guides[0], (dir / "curves/guide.json").lexically_normal());
+  EXPECT_EQ(job.lattice.domain, "cylinder");
+  EXPECT_EQ(job.lattice.size, (std::vector<int>{24, 0}));
+  EXPECT_EQ(job.init.method, "sweep");
+  EXPECT_TRUE(job.boundary.enabled);
+  EXPECT_EQ(job.boundary.mode, "tangent");
+  EXPECT_EQ(job.guides.weight, 2.0);
+  EXPECT_EQ(job.guides.samples, 50);
+  // Rows given: kept.
+  const JobSpec rows = parse(Json::parse(R"({"format": "hexweb-job/1",
+      "reference": {"base": "curves/edge.json", "guides": ["curves/guide.json"]},
+      "lattice": {"domain": "cylinder", "size": [24, 9]}, "init": {"method": "sweep"}})"));
+  EXPECT_EQ(rows.lattice.size, (std::vector<int>{24, 9}));
+  // [around] alone is only for an evolution.
+  EXPECT_THAT(errorOf(R"({"format": "hexweb-job/1", "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"domain": "cylinder", "size": [24]}})"),
+              HasSubstr("lattice.size: expected [around, rows]"));
+  EXPECT_THAT(errorOf(R"({"format": "hexweb-job/1", "reference": {"surface": "surfaces/dome.step"},
+      "lattice": {"vertices": 100}, "init": {"method": "sweep"}})"),
+              HasSubstr("init.method: expected a method other than \"sweep\""));
+  EXPECT_THAT(errorOf(R"({"format": "hexweb-job/1", "reference": {"base": "curves/edge.json",
+      "guides": ["curves/guide.json"]}, "lattice": {"size": [24]}, "boundary": {"trim": true}})"),
+              HasSubstr("boundary.trim: expected no trim with reference.base"));
+  EXPECT_THAT(errorOf(R"({"format": "hexweb-job/1", "reference": {"base": "curves/edge.json",
+      "guides": ["curves/guide.json"], "boundary": "curves/edge.json"}, "lattice": {"size": [24]}})"),
+              HasSubstr("reference.boundary: expected no boundary with reference.base"));
+  EXPECT_THAT(errorOf(R"({"format": "hexweb-job/1", "reference": {"surface": "surfaces/dome.step",
+      "guides": ["curves/guide.json"]}, "lattice": {"vertices": 100}})"),
+              HasSubstr("reference.guides: expected no guides without reference.base"));
+}
+
 TEST_F(JobTest, ReadJobUsesThePathAsGiven) {
   const fs::path jobFile = dir.write("job.json", R"({"format": "hexweb-job/1",
       "reference": {"surface": "surfaces/dome.step"},
@@ -422,7 +464,7 @@ const BadJob kBadJobs[] = {
      "propertys: expected one of the keys format, name"},
     {"unknown_key_suggests", [](J& j) { j["propertys"] = J::array(); },
      "propertys: expected one of the keys format, name, description, units, reference, lattice, "
-     "init, properties, fairing, proximity, boundary, solver or export, got unknown key "
+     "init, properties, fairing, proximity, boundary, guides, solver or export, got unknown key "
      "\"propertys\" (did you mean \"properties\"?)"},
     {"unknown_lattice_key", [](J& j) { j["lattice"]["vertex"] = 3; },
      "lattice.vertex: expected one of the keys domain, vertices, edge, size, spacing or margin, "
@@ -622,9 +664,8 @@ const BadJob kBadJobs[] = {
     {"boundary_mode", [](J& j) { j["boundary"]["mode"] = "nearest"; },
      "boundary.mode: expected one of \"closest\", \"tangent\" or \"on-web\", got \"nearest\""},
     {"init_method", [](J& j) { j["init"]["method"] = "random"; },
-     "init.method: expected one of \"project\", \"closest\", \"pca-plane\", \"planar-web\" or "
-     "\"file\", got "
-     "\"random\""},
+     "init.method: expected one of \"project\", \"closest\", \"pca-plane\", \"planar-web\", "
+     "\"file\" or \"sweep\", got \"random\""},
     {"init_file_missing", [](J& j) { j["init"]["method"] = "file"; },
      "init.file: expected a web.json file for init.method \"file\", got nothing"},
     {"init_file_not_found",
@@ -659,9 +700,9 @@ const BadJob kBadJobs[] = {
      },
      "init.method: expected \"project\" for domain \"cylinder\""},
     {"no_surface_no_boundary", [](J& j) { j["reference"] = J::object(); },
-     "reference: expected a \"surface\" and/or a \"boundary\", got neither"},
+     "reference: expected a \"surface\" and/or a \"boundary\", or a \"base\" and \"guides\", got none"},
     {"no_reference", [](J& j) { j.erase("reference"); },
-     "reference: expected an object with a \"surface\" and/or a \"boundary\", got nothing"},
+     "reference: expected an object with a \"surface\" and/or a \"boundary\", or a \"base\" and \"guides\", got nothing"},
     {"proximity_without_surface",
      [](J& j) {
        j["reference"] = J::parse(R"({"boundary": "curves/edge.json"})");

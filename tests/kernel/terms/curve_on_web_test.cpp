@@ -7,6 +7,7 @@
 
 #include "kernel/lattice/lattice.h"
 #include "kernel/lattice/web.h"
+#include "kernel/reference/guided_sweep.h"
 #include "kernel/reference/surface.h"
 #include "kernel/terms/proximity.h"
 #include "tests/kernel/jacobian_check.h"
@@ -188,4 +189,57 @@ TEST(CurveOnWeb, PotentialPairsCoverEveryBlock) {
     for (int k = 0; k < 9; ++k) columns.insert(t.cols(b)[k]);
   EXPECT_GT(columns.size(), 30u);  // the samples went to many triangles
   expectPairsCover(t);
+}
+
+// The guide term of a web evolution (paper Fig. 15: CurveOnWebTerm with the samples of the guide
+// curves, the on-web boundary idea applied inside): on a cylinder lattice swept from a circle
+// along two guides leaning in, perturbed so that the guides are off the web, the Jacobian of
+// the whole term matches finite differences, and the guides' top ends (at the web's last rim)
+// get the in-plane rows of the border while their middles do not.
+TEST(CurveOnWeb, GuideTermOnAnEvolutionMatchesFiniteDifferences) {
+  std::vector<Eigen::Vector3d> circle, ga, gb;
+  for (int k = 0; k < 400; ++k) {
+    const double a = 2.0 * M_PI * k / 400;
+    circle.emplace_back(10.0 * std::cos(a), 10.0 * std::sin(a), 0.0);
+  }
+  for (int k = 0; k <= 40; ++k) {
+    const double t = k / 40.0, r = 10.0 - 2.0 * std::sin(M_PI * t);
+    ga.emplace_back(r, 0.3 * t * t, 8.0 * t);
+    gb.emplace_back(-r, -0.3 * t * t, 8.0 * t);
+  }
+  const reference::BoundaryCurve base(circle, true), guideA(ga, false), guideB(gb, false);
+  const reference::GuidedSweep sweep(base, {&guideA, &guideB});
+  const int around = 24, rows = 9;
+  const auto L = lattice::Lattice::cylinder(around, rows);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  Eigen::MatrixX3d V(L.numVertices(), 3);
+  for (int v = 0; v < L.numVertices(); ++v) {
+    const auto p = L.ij(v);
+    V.row(v) = (sweep.point((p.j + 0.5 * p.i) / around, static_cast<double>(p.i) / (rows - 1)) +
+                Eigen::Vector3d(u(rng), u(rng), u(rng)))
+                   .transpose();
+  }
+  std::vector<Eigen::Vector3d> samples;
+  for (int g = 0; g < 2; ++g) {
+    const reference::BoundaryCurve part(sweep.guidePart(g), false);
+    for (const auto& s : part.sampleUniform(30)) samples.push_back(s);
+  }
+  terms::CurveOnWebTerm t(lattice::triangleMatrix(L), samples, "guides");
+  const std::vector<double> x = flat(V);
+  t.update(x.data());
+  EXPECT_TRUE(test::jacobianMatches(t, x, 1e-7));
+  expectPairsCover(t);
+  // Sample 29 of each guide is its top end, on the last rim; sample 15 is half way up.
+  std::vector<double> r(3), J(27);
+  auto inPlane = [&](int b) {
+    t.evaluateBlock(b, x.data(), r.data(), J.data());
+    double m = 0.0;
+    for (int k = 9; k < 27; ++k) m += std::abs(J[k]);
+    return m;
+  };
+  for (int g = 0; g < 2; ++g) {
+    EXPECT_GT(inPlane(30 * g + 29), 0.1) << "guide " << g << " top";
+    EXPECT_EQ(inPlane(30 * g + 15), 0.0) << "guide " << g << " middle";
+  }
 }
