@@ -9,6 +9,8 @@
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESCAFControl_Writer.hxx>
 #include <IGESControl_Controller.hxx>
+#include <IGESData_IGESEntity.hxx>
+#include <IGESData_LevelListEntity.hxx>
 #include <Interface_Static.hxx>
 #include <STEPCAFControl_Writer.hxx>
 #include <STEPControl_Controller.hxx>
@@ -18,9 +20,13 @@
 #include <TDocStd_Document.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <TransferBRep.hxx>
+#include <TransferBRep_ShapeMapper.hxx>
+#include <Transfer_FinderProcess.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_LayerTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
 #include <chrono>
 #include <cstdio>
@@ -87,6 +93,7 @@ class Document {
     XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc_);
     shapes_ = XCAFDoc_DocumentTool::ShapeTool(doc_->Main());
     colors_ = XCAFDoc_DocumentTool::ColorTool(doc_->Main());
+    layers_ = XCAFDoc_DocumentTool::LayerTool(doc_->Main());
     XCAFDoc_DocumentTool::SetLengthUnit(doc_, metresPerUnit(units));
   }
   // Closed through the application: doc_->Close() alone leaves the document registered with
@@ -106,13 +113,16 @@ class Document {
     if (parent) component(*parent, a, name);
     return a;
   }
-  void part(const TDF_Label& parent, const TopoDS_Shape& shape, const std::string& name,
-            const Quantity_Color* color) {
+  // A part of `parent`, or (parent null) a free shape of the document, on layer `layer` if
+  // not empty.
+  void part(const TDF_Label* parent, const TopoDS_Shape& shape, const std::string& name,
+            const Quantity_Color* color, const std::string& layer = {}) {
     // No sub-shape map (makePrepare): nothing looks sub-shapes up, and it is costly.
     const TDF_Label p = shapes_->AddShape(shape, false, false);
     TDataStd_Name::Set(p, TCollection_ExtendedString(name.c_str()));
     if (color) colors_->SetColor(p, *color, XCAFDoc_ColorGen);
-    component(parent, p, name);
+    if (!layer.empty()) layers_->SetLayer(p, TCollection_ExtendedString(layer.c_str()));
+    if (parent) component(*parent, p, name);
   }
   void finish() { shapes_->UpdateAssemblies(); }
   const Handle(TDocStd_Document) & doc() const { return doc_; }
@@ -125,6 +135,7 @@ class Document {
   Handle(TDocStd_Document) doc_;
   Handle(XCAFDoc_ShapeTool) shapes_;
   Handle(XCAFDoc_ColorTool) colors_;
+  Handle(XCAFDoc_LayerTool) layers_;
 };
 
 void writeStep(Document& d, const std::string& units, const fs::path& path) {
@@ -148,25 +159,32 @@ void writeStep(Document& d, const std::string& units, const fs::path& path) {
 
 TopoDS_Edge memberEdge(const Member& m) { return BRepBuilderAPI_MakeEdge(m.curve).Edge(); }
 
-void fillWebDocument(const CadExport& cad, Document& d) {
-  const TDF_Label root = d.assembly("web", nullptr);
+// The web's parts, coloured per family. STEP (`assemblies`): the assembly web with L1, L2, L3
+// holding them. IGES has no assemblies (OCCT writes one as a single associativity group, which
+// readers import as one object): each part is a free entity with its name (directory-entry label
+// and a 406 form 15 name property) on the level of its family (1, 2, 3). Returns each part's
+// shape with its family.
+std::vector<std::pair<TopoDS_Shape, int>> fillWebDocument(const CadExport& cad, Document& d,
+                                                          bool assemblies) {
+  std::vector<std::pair<TopoDS_Shape, int>> parts;
   std::array<TDF_Label, 3> fam;
-  for (int r = 0; r < 3; ++r) fam[r] = d.assembly("L" + std::to_string(r + 1), &root);
-  for (const Member& m : cad.set.members) {
-    const Quantity_Color c = familyColor(m.family);
-    d.part(fam[m.family - 1], memberEdge(m), m.name, &c);
+  if (assemblies) {
+    const TDF_Label root = d.assembly("web", nullptr);
+    for (int r = 0; r < 3; ++r) fam[r] = d.assembly("L" + std::to_string(r + 1), &root);
   }
-  for (const Rib& r : cad.ribs) {
-    const int f = cad.set.members[r.member].family;
-    const Quantity_Color c = familyColor(f);
-    d.part(fam[f - 1], r.solid, r.name, &c);
-  }
-  for (const Strip& s : cad.strips) {
-    const int f = cad.set.members[s.member].family;
-    const Quantity_Color c = familyColor(f);
-    d.part(fam[f - 1], s.face, s.name, &c);
-  }
+  auto add = [&](int family, const TopoDS_Shape& shape, const std::string& name) {
+    const Quantity_Color c = familyColor(family);
+    if (assemblies)
+      d.part(&fam[family - 1], shape, name, &c);
+    else
+      d.part(nullptr, shape, name, &c, std::to_string(family));
+    parts.emplace_back(shape, family);
+  };
+  for (const Member& m : cad.set.members) add(m.family, memberEdge(m), m.name);
+  for (const Rib& r : cad.ribs) add(cad.set.members[r.member].family, r.solid, r.name);
+  for (const Strip& s : cad.strips) add(cad.set.members[s.member].family, s.face, s.name);
   d.finish();
+  return parts;
 }
 
 std::string num(double v, int digits = 12) {
@@ -206,13 +224,13 @@ CadExport buildExport(const lattice::Web& web, const ExportOptions& options) {
 
 void writeWebStep(const CadExport& cad, const fs::path& path) {
   Document d(cad.units);
-  fillWebDocument(cad, d);
+  fillWebDocument(cad, d, true);
   writeStep(d, cad.units, path);
 }
 
 void writeWebIges(const CadExport& cad, const fs::path& path) {
   Document d(cad.units);
-  fillWebDocument(cad, d);
+  const auto parts = fillWebDocument(cad, d, false);
   std::lock_guard<std::mutex> lock(translatorMutex());
   IGESControl_Controller::Init();
   StaticSettings settings;
@@ -222,6 +240,14 @@ void writeWebIges(const CadExport& cad, const fs::path& path) {
   w.SetNameMode(true);
   w.SetColorMode(true);
   if (!w.Transfer(d.doc())) throw std::runtime_error("IGES export: cannot transfer the shapes");
+  // The layers go onto edges and faces; a rib's solid entity gets its family's level here.
+  const Handle(Transfer_FinderProcess) fp = w.TransferProcess();
+  for (const auto& [shape, family] : parts) {
+    Handle(IGESData_IGESEntity) e;
+    if (fp->FindTypedTransient(TransferBRep::ShapeMapper(fp, shape),
+                               STANDARD_TYPE(IGESData_IGESEntity), e))
+      e->InitLevel(Handle(IGESData_LevelListEntity)(), family);
+  }
   if (!w.Write(path.c_str())) throw InputError(path.string() + ": cannot write the IGES file");
 }
 
@@ -236,7 +262,7 @@ void writeLayoutStep(const CadExport& cad, const fs::path& path) {
     BRepBuilderAPI_MakePolygon rect(gp_Pnt(0, y, 0), gp_Pnt(L.sheetWidth, y, 0),
                                     gp_Pnt(L.sheetWidth, y + L.sheetHeight, 0),
                                     gp_Pnt(0, y + L.sheetHeight, 0), true);
-    d.part(sheets.back(), rect.Wire(), "sheet " + std::to_string(s + 1) + " outline", nullptr);
+    d.part(&sheets.back(), rect.Wire(), "sheet " + std::to_string(s + 1) + " outline", nullptr);
   }
   for (const Placement& p : L.placements) {
     const LayoutItem& it = cad.layoutItems[p.item];
@@ -254,7 +280,7 @@ void writeLayoutStep(const CadExport& cad, const fs::path& path) {
     } else {
       shape = it.flat.Moved(TopLoc_Location(p.trsf));
     }
-    d.part(sheets[p.sheet], shape, it.name, nullptr);
+    d.part(&sheets[p.sheet], shape, it.name, nullptr);
   }
   d.finish();
   writeStep(d, cad.units, path);

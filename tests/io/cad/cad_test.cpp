@@ -16,7 +16,10 @@
 #include <Geom_Plane.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <IGESCAFControl_Reader.hxx>
 #include <IGESControl_Reader.hxx>
+#include <IGESData_IGESEntity.hxx>
+#include <IGESData_IGESModel.hxx>
 #include <Interface_Static.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <TDF_ChildIterator.hxx>
@@ -564,6 +567,44 @@ TEST(CadFiles, StepAndIgesRoundTrip) {
   const std::vector<double> iv = solidVolumes(igs);
   ASSERT_EQ(iv.size(), vols.size());
   for (size_t k = 0; k < iv.size(); ++k) EXPECT_NEAR(iv[k], vols[k], 1e-4 * vols[k]);
+  // Names and levels (issue 14): every member, rib and strip is an entity of its own with its
+  // name (406 form 15), on the level of its family.
+  std::map<std::string, int> levelOf;
+  const Handle(Interface_InterfaceModel) model = ig.Model();
+  for (int k = 1; k <= model->NbEntities(); ++k) {
+    const auto e = Handle(IGESData_IGESEntity)::DownCast(model->Value(k));
+    if (!e.IsNull() && e->HasName()) levelOf[e->NameValue()->ToCString()] = e->Level();
+  }
+  std::set<std::string> expected;
+  auto expectLevel = [&](const std::string& name, int family) {
+    expected.insert(name);
+    ASSERT_TRUE(levelOf.count(name)) << name;
+    EXPECT_EQ(levelOf.at(name), family) << name;
+  };
+  for (const Member& m : cad.set.members) expectLevel(m.name, m.family);
+  for (const Rib& r : cad.ribs) expectLevel(r.name, cad.set.members[r.member].family);
+  for (const Strip& s : cad.strips) expectLevel(s.name, cad.set.members[s.member].family);
+  EXPECT_EQ(levelOf.size(), expected.size());
+  // As an XCAF reader (FreeCAD's Import) sees it: one named free shape per part.
+  {
+    Handle(TDocStd_Document) doc;
+    XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+    IGESCAFControl_Reader xr;
+    xr.SetNameMode(true);
+    ASSERT_EQ(xr.ReadFile((tmp / "out" / "web.igs").c_str()), IFSelect_RetDone);
+    ASSERT_TRUE(xr.Transfer(doc));
+    TDF_LabelSequence free;
+    XCAFDoc_DocumentTool::ShapeTool(doc->Main())->GetFreeShapes(free);
+    std::set<std::string> names;
+    for (int k = 1; k <= free.Length(); ++k) {
+      Handle(TDataStd_Name) n;
+      if (free.Value(k).FindAttribute(TDataStd_Name::GetID(), n))
+        names.insert(TCollection_AsciiString(n->Get()).ToCString());
+    }
+    EXPECT_EQ(free.Length(), static_cast<int>(expected.size()));
+    EXPECT_EQ(names, expected);
+    XCAFApp_Application::GetApplication()->Close(doc);
+  }
 
   // Layout: every profile flat on z in [0, thickness], inside its sheet, no two overlapping.
   const StepContent lay = readStep(tmp / "out" / "layout.step");
