@@ -14,7 +14,8 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libopenblas0-pthread
       nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev chromium chromium-driver
       clang-14 libclang-rt-14-dev libfuzzer-14-dev)
-[[ "${1:-}" == "--no-freecad" ]] || pkgs+=(freecad)
+# xvfb and xauth: xvfb-run gives the FreeCAD GUI test (tests/apps/freecad_gui) its X display.
+[[ "${1:-}" == "--no-freecad" ]] || pkgs+=(freecad xvfb xauth)
 # npm fetches three.js for report.html (install-viewer-deps.sh); Debian's when there is none.
 command -v npm >/dev/null 2>&1 || pkgs+=(nodejs npm)
 

@@ -10,6 +10,7 @@ when the run wrote one, and the quality table as a spreadsheet.
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -46,6 +47,10 @@ class Options:
         self.time_limit_s = 120.0
         self.export_step = True       # ask hexweb for web.step (members, ribs, nodes)
         self.bspline_members = False  # members as interpolating B-splines instead of polylines
+        # Ribs (export.profiles): a plate under each planar member, `rib_depth` deep toward the
+        # inside and `rib_thickness` thick, in metres (the job's units); 0 = no ribs.
+        self.rib_depth = 0.0
+        self.rib_thickness = 0.01
         self.name = None              # job name; default: the object's label
 
 
@@ -145,6 +150,9 @@ def make_job(step_file, options):
         job["proximity"] = {"mode": "web-to-reference", "weight": float(options.proximity_weight)}
     if options.export_step:
         job["export"] = {"step": True}
+        if options.rib_depth > 0:
+            job["export"]["profiles"] = {"depth": float(options.rib_depth),
+                                         "thickness": float(options.rib_thickness)}
     return job
 
 
@@ -295,7 +303,18 @@ def import_result(doc, out_dir, label="HexWeb", bspline=False):
     if step_shape is not None:
         solids = step_shape.Solids or []
         parts = _group(doc, top, "HexWebParts", "Ribs and nodes")
-        if solids:
+        named = _named_parts(step, doc) if solids else []
+        if named:
+            for name, s in named:
+                o = doc.addObject("Part::Feature", "Rib" if name.startswith("rib") else "Part")
+                o.Shape = s
+                o.Label = name
+                family = int(re.search(r"L([123])\(", name).group(1))
+                if FreeCAD.GuiUp and o.ViewObject:
+                    o.ViewObject.ShapeColor = FAMILY_COLORS[family]
+                    o.ViewObject.LineColor = FAMILY_COLORS[family]
+                parts.addObject(o)
+        elif solids:
             for k, s in enumerate(solids):
                 o = doc.addObject("Part::Feature", "Part")
                 o.Shape = s
@@ -316,6 +335,51 @@ def import_result(doc, out_dir, label="HexWeb", bspline=False):
         top.addObject(sheet)
     doc.recompute()
     return top
+
+
+_PART_NAME = re.compile(r"^(rib|strip) L[123]\(-?\d+\)(\.\d+)?$")
+
+
+def _named_parts(step, doc):
+    """[(name, shape)] of the solids hexweb named in web.step ("rib L1(12)", "strip L2(5)"), read
+    with FreeCAD's STEP importer into a hidden scratch document; [] when the file has none (or the
+    importer fails: the caller falls back to the unnamed solids). FreeCAD 0.20 crashes in
+    Import.insert on assembly STEP (web.step is one: web / L1..L3) while link groups are on, so
+    UseLinkGroup is off during the import and restored after it."""
+    try:
+        import Import
+    except ImportError:
+        return []
+    grp = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/Import")
+    had = "UseLinkGroup" in grp.GetBools()
+    old = grp.GetBool("UseLinkGroup", False)
+    grp.SetBool("UseLinkGroup", False)
+    scratch = None
+    named = []
+    try:
+        scratch = FreeCAD.newDocument("HexWebStep", "HexWebStep", True)  # hidden: no view
+        Import.insert(step, scratch.Name)
+        for o in scratch.Objects:
+            if (o.TypeId == "Part::Feature" and _PART_NAME.match(o.Label)
+                    and not o.Shape.isNull()):
+                for s in o.Shape.Solids:
+                    named.append((o.Label, s.copy()))
+    except Exception as e:  # Base.FreeCADError, Part.OCCError
+        _log("HexWeb: %s: the names of its parts could not be read (%s)" % (step, e))
+        named = []
+    finally:
+        if scratch is not None:
+            FreeCAD.closeDocument(scratch.Name)
+        if had:
+            grp.SetBool("UseLinkGroup", old)
+        else:
+            grp.RemBool("UseLinkGroup")
+        if doc is not None:
+            FreeCAD.setActiveDocument(doc.Name)
+            if FreeCAD.GuiUp:
+                import FreeCADGui
+                FreeCADGui.setActiveDocument(doc.Name)
+    return named
 
 
 def _quality_rows(qfile):

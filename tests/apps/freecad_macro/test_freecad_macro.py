@@ -1,6 +1,7 @@
 """The HexWeb macro's module in real (headless) FreeCAD: a document holding the bundled
 tower_top.step surface, hexweb run on it, and the imported group checked: members, their
-validity, names and position on the surface; plus the three user errors."""
+validity, names and position on the surface; the ribs of a job with ribs, named as web.step names
+them; plus the three user errors. The macro in FreeCAD's window: tests/apps/freecad_gui."""
 
 import argparse
 import json
@@ -126,6 +127,28 @@ try:
     if parts:
         vol = sum(o.Shape.Volume for o in parts[0].Group)
         check(abs(vol - (100 * 200 * 300 + 50 ** 3)) < 1e-3 * vol, "web.step solids volume %g" % vol)
+
+    # Ribs (export.profiles) from the dialog's rib depth: named "rib L1(12)" as web.step names
+    # them, read with Import.insert (UseLinkGroup off while it runs, restored after).
+    check("profiles" not in hf.make_job("s.step", small_options())["export"], "no ribs by default")
+    ribbed = small_options()
+    ribbed.rib_depth, ribbed.rib_thickness = 0.1, 0.02
+    check(hf.make_job("s.step", ribbed)["export"].get("profiles")
+          == {"depth": 0.1, "thickness": 0.02}, "job: export.profiles from rib depth, thickness")
+    g4 = hf.run_on_document(doc, "Tower", ribbed, args.hexweb, os.path.join(work, "ribs"),
+                            progress=lambda line: None)
+    ribs = [o for g in g4.Group if g.Label.startswith("Ribs and nodes") for o in g.Group]
+    with open(os.path.join(work, "ribs", "out", "web.step")) as f:
+        step_ribs = sorted(set(re.findall(r"PRODUCT\('(rib L[123]\(-?\d+\)(?:\.\d+)?)'",
+                                          f.read())))
+    check(len(ribs) > 10 and sorted(o.Label for o in ribs) == step_ribs,
+          "%d ribs named as web.step's %d rib products" % (len(ribs), len(step_ribs)))
+    check(all(o.Shape.isValid() and len(o.Shape.Solids) == 1 for o in ribs), "ribs: solids")
+    check("UseLinkGroup" not in FreeCAD.ParamGet(
+        "User parameter:BaseApp/Preferences/Mod/Import").GetBools(), "UseLinkGroup restored")
+    check(FreeCAD.ActiveDocument.Name == doc.Name and len(FreeCAD.listDocuments()) == 1,
+          "the scratch document of the STEP import closed")
+    print("ok, %d named ribs" % len(ribs))
 
     # User errors.
     expect_error(lambda: hf.find_binary(os.path.join(work, "no-hexweb")), "not found",
