@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <random>
 
 namespace hexweb::reference {
 namespace {
@@ -164,6 +166,75 @@ TEST(GuidedSweep, UnusableInputsNameTheGuide) {
   EXPECT_EQ(guideOf(base, {up, segment({10, 0, 0}, {11, 0, 6})}), 1);
   // A straight "base curve" (closed, but it spans no plane).
   EXPECT_EQ(guideOf(BoundaryCurve({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, true), {up}), -1);
+}
+
+}  // namespace
+}  // namespace hexweb::reference
+
+namespace hexweb::reference {
+namespace {
+
+// Random closed base curves (star-shaped polygons, tilted, 3-60 points) and 1-4 random guides
+// (polylines from near a random base point, wandering and rising or not): the sweep either
+// refuses with a GuideError or gives finite points everywhere, ring points at the base equal to
+// the base curve's, and guide parts that end at height() (never NaN, never another exception).
+TEST(GuidedSweep, RandomCurvesAreRefusedOrGiveFinitePoints) {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int built = 0, refused = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 3 + static_cast<int>(rng() % 58);
+    const Eigen::Vector3d tilt(0.3 * u(rng), 0.3 * u(rng), 1.0);
+    const Eigen::Vector3d e1 = tilt.unitOrthogonal(), e2 = tilt.normalized().cross(e1);
+    std::vector<Eigen::Vector3d> bp;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * kPi * k / n, r = 10.0 * (1.0 + 0.5 * u(rng));
+      bp.push_back(r * std::cos(a) * e1 + r * std::sin(a) * e2 + 0.2 * u(rng) * tilt);
+    }
+    std::unique_ptr<BoundaryCurve> base;
+    try {
+      base = std::make_unique<BoundaryCurve>(bp, true);
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    std::vector<BoundaryCurve> guides;
+    const int g = 1 + static_cast<int>(rng() % 4);
+    for (int k = 0; k < g; ++k) {
+      std::vector<Eigen::Vector3d> gp{bp[rng() % bp.size()] +
+                                      Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), 0.0)};
+      const int m = 2 + static_cast<int>(rng() % 30);
+      const double rise = u(rng) > -0.8 ? 1.0 : 0.0;  // now and then a guide that stays flat
+      for (int s = 1; s < m; ++s)
+        gp.push_back(gp.back() + Eigen::Vector3d(u(rng), u(rng), rise * (0.2 + u(rng))));
+      try {
+        guides.emplace_back(gp, false);
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    try {
+      const GuidedSweep s(*base, ptrs(guides));
+      ++built;
+      ASSERT_TRUE(std::isfinite(s.height()) && s.height() > 0.0) << "trial " << trial;
+      for (double t : {0.0, 0.37, 1.0})
+        for (double v : {0.0, 0.21, 0.5, 0.99})
+          ASSERT_TRUE(s.point(v, t).allFinite()) << "trial " << trial;
+      EXPECT_LT((s.point(0.0, 0.0) - base->points().front()).norm(), 1e-9) << "trial " << trial;
+      EXPECT_GE(s.rowsFor(24), 3);
+      for (size_t k = 0; k < guides.size(); ++k) {
+        const auto& part = s.guidePart(static_cast<int>(k));
+        ASSERT_GE(part.size(), 2u) << "trial " << trial;
+        EXPECT_NEAR((part.back() - part.front()).dot(s.axis()), s.height(),
+                    1e-9 * s.height() + 1e-9)
+            << "trial " << trial << " guide " << k;
+      }
+    } catch (const GuideError& e) {
+      ++refused;
+      EXPECT_GE(e.guide, -1);
+      EXPECT_LT(e.guide, static_cast<int>(guides.size()));
+    }
+  }
+  EXPECT_GT(built, 50);
+  EXPECT_GT(refused, 50);
 }
 
 }  // namespace
