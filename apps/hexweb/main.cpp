@@ -17,6 +17,7 @@
 
 #include "apps/hexweb/commands.h"
 #include "apps/hexweb/export_command.h"
+#include "apps/hexweb/planar_commands.h"
 #include "apps/hexweb/table_command.h"
 #include "apps/hexweb/variants_command.h"
 #include "io/job.h"
@@ -66,7 +67,11 @@ int main(int argc, char** argv) {
 
   CLI::App* deform = app.add_subcommand("deform", "deform a continuous planar web by SQP");
   deform->add_option("FILE", inputFile, "deformation file")->required();
-  deform->add_option("-o,--output", outDir, "output folder")->required();
+  bool drag = false;
+  deform->add_option("-o,--output", outDir, "output folder (required unless --drag)");
+  deform->add_flag("--drag", drag,
+                   "interactive: one JSON line of target points per drag on stdin, one JSON "
+                   "line of curves and quality per drag on stdout (io/README.md)");
   addCommon(deform);
 
   std::string exportJob;
@@ -124,7 +129,9 @@ int main(int argc, char** argv) {
     if (check->parsed()) return hexweb::app::cmdCheck(webFile, jobFile, common);
     if (dof->parsed()) return hexweb::app::cmdDof(jobFile, common);
     if (planar->parsed()) return hexweb::app::cmdPlanar(inputFile, outDir, common);
-    if (deform->parsed()) return hexweb::app::cmdDeform(inputFile, outDir, common);
+    if (deform->parsed())
+      return drag ? hexweb::app::runDeformDragCommand(inputFile, outDir, common.quiet)
+                  : hexweb::app::cmdDeform(inputFile, outDir, common);
     if (exportCmd->parsed())
       return hexweb::app::runExportCommand(webFile, exportJob, outDir, common.quiet);
     if (table->parsed()) {

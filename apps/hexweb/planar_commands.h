@@ -16,5 +16,13 @@ int runPlanarCommand(const std::filesystem::path& file, const std::filesystem::p
                      bool quiet, bool json);
 int runDeformCommand(const std::filesystem::path& file, const std::filesystem::path& outDir,
                      bool quiet, bool json);
+// `hexweb deform FILE --drag [-o DIR]` (io/README.md, "hexweb deform --drag"): the interactive
+// loop. Reads one JSON line per drag from stdin ({"points": [[x, y, z], ...]}, one point per
+// target of FILE), solves it warm-started from the previous drag's web and answers with one JSON
+// line on stdout (the curves and the quality figures, or {"line", "error"} for a bad line, which
+// is also printed on stderr unless quiet). With DIR the last accepted drag's web is written at
+// the end of input. Exit 0, 2 when a line was bad or FILE is, 3 when a solve failed.
+int runDeformDragCommand(const std::filesystem::path& file, const std::filesystem::path& outDir,
+                         bool quiet);
 
 }  // namespace hexweb::app

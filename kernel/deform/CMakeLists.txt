@@ -1,4 +1,4 @@
 hexweb_kernel_area(deform
-  SOURCES deformation.cpp
+  SOURCES deformation.cpp dual_qp.cpp
   DEPS hexweb_planar
   PRIVATE_DEPS hexweb::deps::nlopt)

@@ -1,6 +1,7 @@
 #include "kernel/deform/deformation.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kernel/deform/dual_qp.h"
 #include "kernel/lattice/lattice.h"
 
 namespace hexweb::deform {
@@ -22,6 +24,10 @@ using planar::NormalPlaneFamily;
 
 const char* toString(WeightMode mode) {
   return mode == WeightMode::kParametric ? "parametric" : "euclidean";
+}
+
+const char* toString(Algorithm algorithm) {
+  return algorithm == Algorithm::kSlsqp ? "slsqp" : "gauss-newton";
 }
 
 bool Options::isValid(std::string* error) const {
@@ -45,6 +51,12 @@ bool Options::isValid(std::string* error) const {
     return bad("fairing samples must be <= 2000 in each direction");
   if (!(epsilon >= 0.0) || !std::isfinite(epsilon)) return bad("epsilon must be finite and >= 0");
   if (maxEvaluations < 1) return bad("maxEvaluations must be >= 1");
+  if (hessianStride < 1 || hessianStride > 100) return bad("hessianStride must lie in [1, 100]");
+  if (hessianRefresh < 1) return bad("hessianRefresh must be >= 1");
+  if (!(nullSpaceTolerance >= 0.0 && nullSpaceTolerance < 1.0))
+    return bad("nullSpaceTolerance must lie in [0, 1)");
+  if (algorithm != Algorithm::kGaussNewton && algorithm != Algorithm::kSlsqp)
+    return bad("unknown algorithm");
   if (stallEvaluations < 1) return bad("stallEvaluations must be >= 1");
   if (!(screening == 0.0 || screening >= 1.0)) return bad("screening must be 0 or >= 1");
   if (!(timeLimitS > 0.0)) return bad("timeLimitS must be > 0");
@@ -70,6 +82,11 @@ struct Deformation::Impl {
   std::vector<std::array<int, 4>> stencils;
   int numFairingSamples = 0;
   double lambdaFair = 0.0;
+  // The Gauss-Newton model's fairing: stencils on the sub-lattice of every k-th sample, their
+  // weight, and the samples whose Jacobians the model needs (targets and those stencils).
+  std::vector<std::array<int, 4>> modelStencils;
+  double modelLambda = 0.0;
+  std::vector<int> modelSamples, exactSamples, targetSamples;
   std::vector<Target> targets;  // M dragged then N auxiliary
   std::vector<int> targetSample;
   std::vector<double> weights;
@@ -110,8 +127,24 @@ struct Deformation::Impl {
     return static_cast<int>(samples.size()) - 1;
   }
 
-  double evaluate(const double* x, double* grad) const;
-  Eigen::MatrixXd gaussNewtonHessian(const double* x) const;
+  // Eq. 12 and its gradient; `fair` gets the fairing part.
+  double evaluate(const double* x, double* grad, double* fair = nullptr) const;
+  // 2 (Σ_i w_i J_iᵀJ_i + lambda Σ_st K_stᵀK_st) over the targets and stencils `st` (J_s the
+  // 3 by n Jacobian of sample s, K_st = Σ_k coef_k J_{st_k}); `need` lists the samples used.
+  Eigen::MatrixXd hessian(const double* x, const std::vector<std::array<int, 4>>& st, double lambda,
+                          const std::vector<int>& need, bool withTargets = true) const;
+  Eigen::MatrixXd gaussNewtonHessian(const double* x) const {
+    return hessian(x, stencils, lambdaFair, exactSamples);
+  }
+  // Σ_i u_i ∇²c_i(x) over the triples (c_i = ε − sign·det_i, trilinear in the poles).
+  Eigen::MatrixXd constraintCurvature(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const;
+  // Constraint values ε − sign·det (<= 0 feasible) and their Jacobian, all triples.
+  void constraints(const Eigen::VectorXd& x, Eigen::VectorXd* c, Eigen::MatrixXd* J) const;
+  // The Gauss-Newton SQP from the feasible `start`; fills the termination and counts of S.
+  Eigen::VectorXd gaussNewtonSqp(const Eigen::VectorXd& start,
+                                 std::chrono::steady_clock::time_point t0, Summary* S) const;
+  Eigen::VectorXd slsqp(const Eigen::VectorXd& start, std::chrono::steady_clock::time_point t0,
+                        Summary* S) const;
 };
 
 namespace {
@@ -122,7 +155,7 @@ const double kCoefIII[4] = {1.0, -3.0, 3.0, -1.0};
 
 }  // namespace
 
-double Deformation::Impl::evaluate(const double* x, double* grad) const {
+double Deformation::Impl::evaluate(const double* x, double* grad, double* fair) const {
   ++evaluations;
   std::array<std::vector<CurvePoint>, 3> cp;
   for (int r = 0; r < 3; ++r) {
@@ -140,6 +173,7 @@ double Deformation::Impl::evaluate(const double* x, double* grad) const {
     // An infeasible SQP trial step can put a sample at infinity: report a huge energy there.
     if (!I.finite) {
       if (grad) std::fill(grad, grad + initial.numVariables(), 0.0);
+      if (fair) *fair = 1e30;
       return 1e30;
     }
     X[s] = I.x;
@@ -155,6 +189,7 @@ double Deformation::Impl::evaluate(const double* x, double* grad) const {
     E += lambdaFair * r.squaredNorm();
     for (int k = 0; k <= order; ++k) adj[st[k]] += 2.0 * lambdaFair * coef[k] * r;
   }
+  if (fair) *fair = E;
   for (size_t i = 0; i < targets.size(); ++i) {
     const int s = targetSample[i];
     const Eigen::Vector3d d = X[s] - targets[i].point;
@@ -212,41 +247,96 @@ void Deformation::Impl::track(const Eigen::VectorXd& x, double f) const {
   bestX = x;
 }
 
-Eigen::MatrixXd Deformation::Impl::gaussNewtonHessian(const double* x) const {
+Eigen::MatrixXd Deformation::Impl::hessian(const double* x,
+                                           const std::vector<std::array<int, 4>>& st, double lambda,
+                                           const std::vector<int>& need, bool withTargets) const {
   const int n = initial.numVariables();
   std::array<std::vector<CurvePoint>, 3> cp;
   for (int r = 0; r < 3; ++r)
     for (const auto& B : bases[r])
       cp[r].push_back(NormalPlaneFamily::evaluate(B, x + 3 * offsets[r]));
   // ∂x_s/∂p_i^r = A_s^{-1} e_r (N_i'(c_r − x_s) + N_i ċ_r)ᵀ (see planar::addPoleGradient).
-  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> J(samples.size());
-  for (size_t s = 0; s < samples.size(); ++s) {
+  std::vector<int> slot(samples.size(), -1);
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> J(need.size());
+  for (size_t q = 0; q < need.size(); ++q) {
+    const int s = need[q];
+    slot[s] = static_cast<int>(q);
     const auto& S = samples[s];
     const planar::PlaneIntersection I =
         planar::intersectNormalPlanes({cp[0][S[0]], cp[1][S[1]], cp[2][S[2]]});
     const Eigen::Matrix3d Ai = I.A.inverse();
-    J[s].setZero(3, n);
+    J[q].setZero(3, n);
     for (int r = 0; r < 3; ++r) {
       const BasisAt& B = bases[r][S[r]];
       const CurvePoint& P = cp[r][S[r]];
       for (int k = 0; k < B.N.size(); ++k)
-        J[s].middleCols<3>(3 * (offsets[r] + B.first + k)) +=
+        J[q].middleCols<3>(3 * (offsets[r] + B.first + k)) +=
             Ai.col(r) * (B.dN[k] * (P.c - I.x) + B.N[k] * P.dc).transpose();
     }
   }
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  for (size_t i = 0; i < targets.size(); ++i)
-    H.selfadjointView<Eigen::Lower>().rankUpdate(J[targetSample[i]].transpose(), weights[i]);
+  // The weighted residual Jacobian, 3 rows per target and per stencil, then one rank update.
+  const size_t numTargets = withTargets ? targets.size() : 0;
+  const size_t rows = 3 * (numTargets + st.size());
+  Eigen::MatrixXd R(rows, n);
+  size_t at = 0;
+  for (size_t i = 0; i < numTargets; ++i, at += 3)
+    R.middleRows<3>(at) = std::sqrt(weights[i]) * J[slot[targetSample[i]]];
   const int order = options.fairingOrder;
   const double* coef = order == 2 ? kCoefII : kCoefIII;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Jr(3, n);
-  for (const auto& st : stencils) {
-    Jr.setZero();
-    for (int k = 0; k <= order; ++k) Jr += coef[k] * J[st[k]];
-    H.selfadjointView<Eigen::Lower>().rankUpdate(Jr.transpose(), lambdaFair);
+  const double sl = std::sqrt(lambda);
+  for (const auto& stencil : st) {
+    auto block = R.middleRows<3>(at);
+    block = (sl * coef[0]) * J[slot[stencil[0]]];
+    for (int k = 1; k <= order; ++k) block += (sl * coef[k]) * J[slot[stencil[k]]];
+    at += 3;
   }
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  H.selfadjointView<Eigen::Lower>().rankUpdate(R.transpose(), 2.0);  // f = Σ w‖r‖²: 2 JᵀWJ
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
-  return 2.0 * H;  // f = Σ w‖r‖²: Hessian 2 JᵀWJ
+  return H;
+}
+
+Eigen::MatrixXd Deformation::Impl::constraintCurvature(const Eigen::VectorXd& x,
+                                                       const Eigen::VectorXd& u) const {
+  const int n = static_cast<int>(x.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  auto pole = [&](int r, int i) { return x.segment<3>(3 * (offsets[r] + i)); };
+  auto skew = [](const Eigen::Vector3d& v) {
+    Eigen::Matrix3d S;
+    S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return S;
+  };
+  const auto& T = cor4.triples();
+  for (size_t m = 0; m < T.size(); ++m) {
+    if (u[m] == 0.0) continue;
+    const int idx[3] = {T[m].j, T[m].k, T[m].l};
+    Eigen::Vector3d d[3];
+    for (int r = 0; r < 3; ++r) d[r] = pole(r, idx[r] + 1) - pole(r, idx[r]);
+    // det = Δ1·(Δ2×Δ3): ∂²det/∂Δ_r∂Δ_q = −[Δ_o]_× for (r, q, o) cyclic; c = ε − sign·det.
+    for (int r = 0; r < 3; ++r) {
+      const int q = (r + 1) % 3, o = (r + 2) % 3;
+      const Eigen::Matrix3d M = (u[m] * cor4.sign()) * skew(d[o]);  // u·∂²c/∂Δ_r∂Δ_q
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+          const double sg = (a == 1 ? 1.0 : -1.0) * (b == 1 ? 1.0 : -1.0);
+          const int pr = 3 * (offsets[r] + idx[r] + a), pq = 3 * (offsets[q] + idx[q] + b);
+          C.block<3, 3>(pr, pq) += sg * M;
+          C.block<3, 3>(pq, pr) += sg * M.transpose();
+        }
+    }
+  }
+  return C;
+}
+
+void Deformation::Impl::constraints(const Eigen::VectorXd& x, Eigen::VectorXd* c,
+                                    Eigen::MatrixXd* J) const {
+  const int m = cor4.size(), n = static_cast<int>(x.size());
+  Eigen::VectorXd det(m);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jr;
+  if (J) Jr.resize(m, n);
+  cor4.evaluate(x.data(), det.data(), J ? Jr.data() : nullptr);
+  if (J) *J = -cor4.sign() * Jr;
+  *c = Eigen::VectorXd::Constant(m, eps) - cor4.sign() * det;
 }
 
 Deformation::Deformation(const planar::PlanarWebSurface& initial,
@@ -301,8 +391,12 @@ Deformation::Deformation(const planar::PlanarWebSurface& initial,
         sampleOf[{a, b}] = I.addSample(u, v);
       }
     I.numFairingSamples = static_cast<int>(pts.size());
-    if (pts.size() >= 3) {
-      const lattice::Lattice L = lattice::Lattice::fromPoints(pts);
+    // Stencils of `order`+1 consecutive points along the three families of the lattice of
+    // `points`, each point (i, j) standing for the sample (stride·i, stride·j).
+    auto stencilsOf = [&](const std::vector<lattice::IJ>& points, int stride) {
+      std::vector<std::array<int, 4>> out;
+      if (points.size() < 3) return out;
+      const lattice::Lattice L = lattice::Lattice::fromPoints(points);
       const int order = options.fairingOrder;
       for (int r = 1; r <= 3; ++r)
         for (const auto& line : L.polylines(r)) {
@@ -311,13 +405,30 @@ Deformation::Deformation(const planar::PlanarWebSurface& initial,
             std::array<int, 4> st{0, 0, 0, 0};
             for (int q = 0; q <= order; ++q) {
               const auto ij = L.ij(vs[k + q]);
-              st[q] = sampleOf.at({ij.i, ij.j});
+              st[q] = sampleOf.at({stride * ij.i, stride * ij.j});
             }
-            I.stencils.push_back(st);
+            out.push_back(st);
           }
         }
-    }
+      return out;
+    };
+    I.stencils = stencilsOf(pts, 1);
     if (!I.stencils.empty()) I.lambdaFair = options.fairingWeight / I.stencils.size();
+    // The model's fairing on every k-th sample: differences over k times the spacing are about
+    // k^order times larger, so the weight is divided by k^(2 order) (and normalized by the
+    // sub-lattice's own count of summands).
+    const int k = options.hessianStride;
+    std::vector<lattice::IJ> coarse;
+    for (const auto& p : pts)
+      if (p.i % k == 0 && p.j % k == 0) coarse.push_back({p.i / k, p.j / k});
+    I.modelStencils = k > 1 ? stencilsOf(coarse, k) : std::vector<std::array<int, 4>>();
+    if (!I.modelStencils.empty()) {
+      I.modelLambda = options.fairingWeight / I.modelStencils.size() /
+                      std::pow(static_cast<double>(k), 2.0 * options.fairingOrder);
+    } else {  // stride 1, or too few samples for a sub-lattice: the exact fairing
+      I.modelStencils = I.stencils;
+      I.modelLambda = I.lambdaFair;
+    }
   }
 
   // Targets: M dragged (w = 1), then N auxiliary t_i = x*(u_i, v_i) with w_i = ω(δ_i).
@@ -360,9 +471,23 @@ Deformation::Deformation(const planar::PlanarWebSurface& initial,
       I.weights.push_back(w * w);
     }
   }
+  // The samples whose Jacobians the exact and the model Hessian need.
+  auto samplesOf = [&](const std::vector<std::array<int, 4>>& st) {
+    std::vector<char> used(I.samples.size(), 0);
+    for (int s : I.targetSample) used[s] = 1;
+    for (const auto& a : st)
+      for (int q = 0; q <= options.fairingOrder; ++q) used[a[q]] = 1;
+    std::vector<int> out;
+    for (size_t s = 0; s < used.size(); ++s)
+      if (used[s]) out.push_back(static_cast<int>(s));
+    return out;
+  };
+  I.exactSamples = samplesOf(I.stencils);
+  I.targetSamples = samplesOf({});
+  I.modelSamples = samplesOf(I.modelStencils);
   const int n = initial.numVariables();
   I.T = Eigen::MatrixXd::Identity(n, n);
-  if (options.precondition) {
+  if (options.precondition && options.algorithm == Algorithm::kSlsqp) {
     Eigen::MatrixXd H = I.gaussNewtonHessian(I.x0.data());
     // A small ridge keeps directions the energy does not see (if any) bounded.
     H.diagonal().array() += 1e-5 * H.trace() / n;
@@ -395,16 +520,48 @@ Eigen::MatrixXd Deformation::gaussNewtonHessian(const Eigen::VectorXd& x) const 
   return impl_->gaussNewtonHessian(x.data());
 }
 
+Eigen::MatrixXd Deformation::modelHessian(const Eigen::VectorXd& x) const {
+  if (x.size() != impl_->initial.numVariables()) throw std::invalid_argument("wrong x size");
+  const Impl& I = *impl_;
+  return I.hessian(x.data(), I.modelStencils, I.modelLambda, I.modelSamples);
+}
+
+double Deformation::fairingEnergy(const Eigen::VectorXd& x) const {
+  if (x.size() != impl_->initial.numVariables()) throw std::invalid_argument("wrong x size");
+  double fair = 0.0;
+  impl_->evaluate(x.data(), nullptr, &fair);
+  return fair;
+}
+
+void Deformation::setDraggedPoints(const std::vector<Eigen::Vector3d>& points) {
+  Impl& I = *impl_;
+  if (static_cast<int>(points.size()) != I.numDragged) {
+    std::ostringstream s;
+    s << "expected " << I.numDragged << " dragged point" << (I.numDragged == 1 ? "" : "s")
+      << ", got " << points.size();
+    throw std::invalid_argument(s.str());
+  }
+  for (size_t i = 0; i < points.size(); ++i)
+    if (!points[i].allFinite()) {
+      std::ostringstream s;
+      s << "target " << i << ": point is not finite";
+      throw std::invalid_argument(s.str());
+    }
+  for (size_t i = 0; i < points.size(); ++i) I.targets[i].point = points[i];
+}
+
+Eigen::MatrixXd Deformation::constraintCurvature(const Eigen::VectorXd& x,
+                                                 const Eigen::VectorXd& u) const {
+  if (x.size() != impl_->initial.numVariables() || u.size() != impl_->cor4.size())
+    throw std::invalid_argument("wrong x or u size");
+  return impl_->constraintCurvature(x, u);
+}
+
 Eigen::VectorXd Deformation::constraintValues(const Eigen::VectorXd& x,
                                               Eigen::MatrixXd* jacobian) const {
-  const Impl& I = *impl_;
-  const int m = I.cor4.size(), n = static_cast<int>(x.size());
-  Eigen::VectorXd det(m);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J;
-  if (jacobian) J.resize(m, n);
-  I.cor4.evaluate(x.data(), det.data(), jacobian ? J.data() : nullptr);
-  if (jacobian) *jacobian = -I.cor4.sign() * J;
-  return Eigen::VectorXd::Constant(m, I.eps) - I.cor4.sign() * det;
+  Eigen::VectorXd c;
+  impl_->constraints(x, &c, jacobian);
+  return c;
 }
 
 namespace {
@@ -438,28 +595,180 @@ const char* resultName(nlopt::result r) {
 
 }  // namespace
 
-planar::PlanarWebSurface Deformation::solve(Summary* summary) const {
-  const Impl& I = *impl_;
-  const auto t0 = std::chrono::steady_clock::now();
+// Gauss-Newton SQP. Each iteration: the model Hessian H at the feasible x (Gauss-Newton, see
+// modelHessian; with Options::constraintCurvature plus Σ u_i ∇²c_i for the last multipliers),
+// the gradient g, the Cor. 4 constraints linearized, c + J d <= 0, and the QP
+// min ½dᵀ(H + μ·tr(H)/n·I)d + gᵀd over them (dual active set, solveDualQp). A trial point x + αd
+// (α = 1, ½, ¼, ⅛) is corrected back onto the constraints that are active in the QP or violated
+// (Newton steps of minimal H-norm on c_V = −τ, τ a tiny interior margin: the second-order
+// correction) and accepted when it is feasible and lowers f by the Armijo fraction of αgᵀd.
+// The Levenberg-Marquardt damping μ shrinks after full steps and grows after short or failed
+// ones: the pole directions the energy hardly sees would otherwise give huge steps. It changes
+// the path, not the KKT point. Every iterate is feasible, so the result is the last one.
+Eigen::VectorXd Deformation::Impl::gaussNewtonSqp(const Eigen::VectorXd& start,
+                                                  std::chrono::steady_clock::time_point t0,
+                                                  Summary* summary) const {
+  Summary& S = *summary;
+  const int n = initial.numVariables();
+  const double feasTol = 1e-9 * eps;  // accepted violation of ε − sign·det
+  const double interior = 0.5 * feasTol;
+  const double muMin = 1e-12, muMax = 1e12;
+  const int lineSearchSteps = 4;
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  Eigen::VectorXd x = start, g(n), gt(n), c, ct, xt;
+  Eigen::MatrixXd Jc, Jt;
+  double f = evaluate(x.data(), g.data());
+  double mu = 1e-8;
+  const int fairingRefresh = options.hessianRefresh;
+  int fairAge = 0;
+  Eigen::MatrixXd Hfair;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(cor4.size());  // multipliers of the last QP
+  // Z: a basis of the directions the SQP moves in. Those the energy hardly sees (eigenvalues of
+  // the model Hessian at the start below nullSpaceTolerance × the largest, e.g. translating a
+  // nearly planar curve along its plane's normal) are held fixed, as SLSQP's preconditioned
+  // quasi-Newton model does in effect: along them the minimum lies far away (poles moved by
+  // 100 times the web's size for a 0.01% lower energy) and takes hundreds of iterations.
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Identity(n, n);
+  if (options.nullSpaceTolerance > 0.0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(
+        hessian(x.data(), modelStencils, modelLambda, modelSamples));
+    if (es.info() == Eigen::Success) {
+      const Eigen::VectorXd& ev = es.eigenvalues();  // ascending
+      int frozen = 0;
+      while (frozen < n - 1 && ev[frozen] <= options.nullSpaceTolerance * ev[n - 1]) ++frozen;
+      if (frozen > 0) Z = es.eigenvectors().rightCols(n - frozen);
+      S.frozenDirections = frozen;
+    }
+  }
+  S.termination.clear();
+  while (S.termination.empty()) {
+    if (evaluations >= options.maxEvaluations) {
+      S.termination = "maxeval_reached";
+      break;
+    }
+    if (elapsed() >= options.timeLimitS) {
+      S.termination = "maxtime_reached";
+      break;
+    }
+    // The fairing part (the costly one: hundreds of stencils) is refreshed every few
+    // iterations; the targets' part every iteration.
+    if (fairAge++ % fairingRefresh == 0)
+      Hfair = hessian(x.data(), modelStencils, modelLambda, modelSamples, false);
+    Eigen::MatrixXd H = Hfair + hessian(x.data(), {}, 0.0, targetSamples, true);
+    if (options.constraintCurvature && u.any()) H += constraintCurvature(x, u);
+    constraints(x, &c, &Jc);
+    // The model in the free directions y, d = Z y.
+    const Eigen::MatrixXd Hr = Z.transpose() * H * Z;
+    const Eigen::VectorXd gr = Z.transpose() * g;
+    const Eigen::MatrixXd Ar = Jc * Z;
+    const double ridgeR = Hr.trace() / Hr.rows() + 1e-300;
+    // QPs at this x with growing damping until a step is accepted.
+    while (S.termination.empty()) {
+      if (evaluations >= options.maxEvaluations) {
+        S.termination = "maxeval_reached";
+        break;
+      }
+      Eigen::MatrixXd Hm = Hr;
+      Hm.diagonal().array() += mu * ridgeR;
+      const QpResult qp = solveDualQp(Hm, gr, Ar, -c, 1e-13 * std::max(1.0, x.norm()));
+      ++S.iterations;
+      if (!qp.ok && qp.notPositiveDefinite && mu < muMax) {
+        mu = std::max(10.0 * mu, 1e-6);  // the constraint curvature made H indefinite
+        continue;
+      }
+      if (!qp.ok) {
+        S.termination = "failure";
+        S.message = "the SQP subproblem failed: " + qp.message;
+        break;
+      }
+      const Eigen::VectorXd d = Z * qp.d;
+      const double slope = g.dot(d);
+      const double predicted = -(slope + 0.5 * qp.d.dot(Hr * qp.d));
+      const double scale = std::abs(f) + 1e-300;
+      if (predicted <= 0.1 * options.relativeTolerance * scale || slope >= 0.0) {
+        S.termination = "ftol_reached";  // no model decrease left: a KKT point
+        break;
+      }
+      const Eigen::LLT<Eigen::MatrixXd> llt(Hm);
+      auto feasibleTrial = [&](double alpha) {
+        xt = x + alpha * d;
+        for (int it = 0; it < 6; ++it) {
+          constraints(xt, &ct, &Jt);
+          std::vector<int> V;
+          for (int i = 0; i < ct.size(); ++i)
+            if (ct[i] > 0.0 || (it == 0 && alpha == 1.0 && qp.u[i] > 0.0)) V.push_back(i);
+          if (ct.maxCoeff() <= feasTol && (it > 0 || V.empty())) return true;
+          Eigen::MatrixXd JV(V.size(), n);
+          Eigen::VectorXd cV(V.size());
+          for (size_t k = 0; k < V.size(); ++k)
+            JV.row(k) = Jt.row(V[k]), cV[k] = ct[V[k]] + interior;
+          const Eigen::MatrixXd JVr = JV * Z;
+          const Eigen::MatrixXd HiJt = llt.solve(JVr.transpose());
+          const Eigen::VectorXd y = (JVr * HiJt).ldlt().solve(cV);
+          if (!y.allFinite()) return false;
+          xt -= Z * (HiJt * y);
+        }
+        return false;
+      };
+      double ft = 0.0, alpha = 1.0;
+      bool accepted = false;
+      for (int ls = 0; ls < lineSearchSteps && evaluations < options.maxEvaluations;
+           ++ls, alpha *= 0.5) {
+        if (!feasibleTrial(alpha)) continue;
+        ft = evaluate(xt.data(), gt.data());
+        if (std::isfinite(ft) && ft < f && ft <= f + 1e-4 * alpha * slope) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) {
+        mu = std::max(10.0 * mu, 1e-8);
+        if (mu > muMax) S.termination = "roundoff_limited";
+        continue;
+      }
+      if (alpha == 1.0) mu = std::max(0.1 * mu, muMin);
+      if (alpha <= 0.25) mu *= 4.0;
+      u = qp.u;
+      const double decrease = f - ft;
+      x = xt;
+      g = gt;
+      f = ft;
+      S.energyHistory.push_back(f);
+      S.timeHistory.push_back(elapsed());
+      if (decrease <= options.relativeTolerance * scale) S.termination = "ftol_reached";
+      break;  // a new model at the new x
+    }
+  }
+  S.rounds = 1;
+  S.activeConstraints = S.numConstraints;
+  return x;
+}
+
+Eigen::VectorXd Deformation::Impl::slsqp(const Eigen::VectorXd& start,
+                                         std::chrono::steady_clock::time_point t0,
+                                         Summary* summary) const {
+  const Impl& I = *this;
+  Summary& S = *summary;
   const int n = I.initial.numVariables();
   const int m = I.cor4.size();
-  I.evaluations = 0;
-  Summary S;
-  S.epsilon = I.eps;
-  S.numConstraints = m;
-  S.initialEnergy = I.evaluate(I.x0.data(), nullptr);
-
+  auto cv = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd c;
+    constraints(x, &c, nullptr);
+    return c;
+  };
   // Screening: SLSQP's QP costs grow with the number of constraints, and most Cor. 4 triples
   // stay far from active. Start with those whose margin sign·det is within `screening` times
   // the smallest; if the result violates a left-out one, add all that are violated or close and
   // solve again from the best fully feasible iterate (track() checks every triple).
-  const Eigen::VectorXd d0 = I.cor4.determinants(I.x0) * static_cast<double>(I.cor4.sign());
+  const Eigen::VectorXd d0 = I.cor4.determinants(start) * static_cast<double>(I.cor4.sign());
   std::vector<char> isActive(m, 0);
   for (int k = 0; k < m; ++k)
     isActive[k] = I.options.screening <= 0.0 || d0[k] <= I.options.screening * d0.minCoeff();
-  I.bestF = S.initialEnergy;
-  I.bestX = I.x0;
-  Eigen::VectorXd X = I.x0;
+  I.bestF = I.evaluate(start.data(), nullptr);
+  I.bestX = start;
+  Eigen::VectorXd X = start;
   for (int round = 0;; ++round) {
     I.active.clear();
     for (int k = 0; k < m; ++k)
@@ -525,7 +834,7 @@ planar::PlanarWebSurface Deformation::solve(Summary* summary) const {
     X = I.xs + I.T * Eigen::Map<Eigen::VectorXd>(y.data(), n);
     // Prefer the best feasible iterate over SLSQP's last point when that is worse or infeasible.
     const bool finite = X.allFinite();
-    const Eigen::VectorXd c = finite ? constraintValues(X, nullptr) : Eigen::VectorXd();
+    const Eigen::VectorXd c = finite ? cv(X) : Eigen::VectorXd();
     const bool feasible = finite && c.maxCoeff() <= 1e-6 * I.eps;
     if (!feasible || I.evaluate(X.data(), nullptr) > I.bestF) X = I.bestX;
     ++S.rounds;
@@ -538,8 +847,33 @@ planar::PlanarWebSurface Deformation::solve(Summary* summary) const {
     if (!added) break;
   }
   S.activeConstraints = static_cast<int>(I.active.size());
+  return X;
+}
+
+planar::PlanarWebSurface Deformation::solve(Summary* summary,
+                                            const planar::PlanarWebSurface* start) const {
+  const Impl& I = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  I.evaluations = 0;
+  Summary S;
+  S.algorithm = toString(I.options.algorithm);
+  S.epsilon = I.eps;
+  S.numConstraints = I.cor4.size();
+  Eigen::VectorXd x0 = I.x0;
+  if (start) {
+    // A warm start must have the same pole layout and keep every Cor. 4 margin.
+    Eigen::VectorXd xs = start->poleVector();
+    if (xs.size() == x0.size() && start->poleOffsets() == I.offsets && xs.allFinite()) {
+      Eigen::VectorXd c;
+      I.constraints(xs, &c, nullptr);
+      if (c.maxCoeff() <= 1e-6 * I.eps) x0 = xs, S.warmStart = true;
+    }
+  }
+  S.initialEnergy = I.evaluate(x0.data(), nullptr);
+  Eigen::VectorXd X =
+      I.options.algorithm == Algorithm::kSlsqp ? I.slsqp(x0, t0, &S) : I.gaussNewtonSqp(x0, t0, &S);
   S.evaluations = I.evaluations;
-  S.finalEnergy = I.evaluate(X.data(), nullptr);
+  S.finalEnergy = I.evaluate(X.data(), nullptr, &S.fairingEnergy);
 
   const Eigen::VectorXd c = constraintValues(X, nullptr);
   S.minConstraintMargin = -c.maxCoeff();
@@ -571,8 +905,10 @@ planar::PlanarWebSurface Deformation::solve(Summary* summary) const {
   S.success = stopped && S.constraintsSatisfied && S.message.empty();
   if (S.message.empty()) {
     std::ostringstream s;
-    s << "SLSQP " << S.termination << " after " << S.evaluations << " evaluations, energy "
-      << S.initialEnergy << " -> " << S.finalEnergy
+    s << (I.options.algorithm == Algorithm::kSlsqp ? "SLSQP " : "Gauss-Newton SQP ")
+      << S.termination << " after " << S.evaluations << " evaluations";
+    if (S.iterations > 0) s << " (" << S.iterations << " iterations)";
+    s << ", energy " << S.initialEnergy << " -> " << S.finalEnergy
       << (S.constraintsSatisfied ? ", Cor. 4 satisfied" : ", Cor. 4 VIOLATED");
     S.message = s.str();
   }

@@ -15,6 +15,7 @@ add_subdirectory(minimal)
 add_subdirectory(trimmed)
 add_subdirectory(damaged)
 add_subdirectory(web_properties)
+add_subdirectory(deform_drag)
 add_subdirectory(evolution)
 add_subdirectory(iges_names)
 # README.md's "Using it" block, run as it stands (label cli).

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "kernel/deform/deformation.h"
+#include "kernel/deform/dual_qp.h"
 #include "kernel/planar/plane_web.h"
 #include "test_curves.h"
 
@@ -97,6 +98,35 @@ TEST(Deformation, GaussNewtonHessianMatchesCentralDifferences) {
   EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
 }
 
+// Σ u_i ∇²c_i (the Cor. 4 curvature in the SQP's Lagrangian Hessian) against central
+// differences of the analytic constraint Jacobian: d/dx (Jᵀu).
+TEST(Deformation, ConstraintCurvatureMatchesCentralDifferences) {
+  const PlanarWebSurface W = planar::testing::fig5Web();
+  Options o;
+  o.fairingSamples = {8, 8};
+  const Deformation def(W, W.fullDomain(), {dragNormal(W, 0.4, 0.4, 0.1)}, o);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-0.05, 0.05), P(0.0, 1.0);
+  Eigen::VectorXd x = W.poleVector();
+  for (int k = 0; k < x.size(); ++k) x[k] += U(rng);
+  Eigen::VectorXd u(def.constraints().size());
+  for (int i = 0; i < u.size(); ++i) u[i] = P(rng) < 0.3 ? P(rng) : 0.0;
+  const Eigen::MatrixXd C = def.constraintCurvature(x, u);
+  EXPECT_LT((C - C.transpose()).norm(), 1e-14 * (1 + C.norm()));
+  EXPECT_GT(C.norm(), 0.0);
+  const double h = 1e-6;
+  for (int k = 0; k < x.size(); ++k) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    Eigen::MatrixXd Jp, Jm;
+    def.constraintValues(xp, &Jp);
+    def.constraintValues(xm, &Jm);
+    const Eigen::VectorXd fd = (Jp.transpose() * u - Jm.transpose() * u) / (2 * h);
+    EXPECT_LT((fd - C.col(k)).norm(), 1e-7 * (1 + C.col(k).norm())) << "var " << k;
+  }
+}
+
 TEST(Deformation, WeightsFollowOmegaOfDelta) {
   const PlanarWebSurface W = planar::testing::fig5Web();
   Options o;
@@ -133,53 +163,58 @@ TEST(Deformation, MovesDraggedPointKeepsCor4AndFarPoints) {
   const PlanarWebSurface W = planar::testing::fig5Web();  // 15 control points
   const auto D = W.fullDomain();
   const double size = webSize(W, D);
-  for (WeightMode mode : {WeightMode::kEuclidean, WeightMode::kParametric}) {
-    Options o;
-    o.weightMode = mode;
-    o.alpha = 0.5;
-    o.beta = 0.0;
-    o.fairingSamples = {49, 49};
-    o.fairingWeight = 1e-2;
-    const Target t = dragNormal(W, 0.5, 0.5, 0.08 * size);
-    const Deformation def(W, D, {t}, o);
-    Summary S;
-    const PlanarWebSurface out = def.solve(&S);
-    EXPECT_TRUE(S.success) << S.message;
-    std::cout << toString(mode) << ": " << S.message << ", " << S.timeS * 1e3 << " ms, target "
-              << S.targetDistances[0] / size << " of bbox, far " << S.maxFarDisplacement / size
-              << "\n";
-    ASSERT_EQ(S.targetDistances.size(), 1u);
-    EXPECT_LT(S.targetDistances[0], 0.01 * size) << toString(mode) << ": " << S.message;
-    EXPECT_LT((out.point(0.5, 0.5) - t.point).norm(), 0.01 * size);
-    const planar::Cor4Report R = def.constraints().report(out.poleVector());
-    EXPECT_TRUE(R.satisfied);
-    EXPECT_GE(R.minSignedDet, def.epsilon() * (1 - 1e-6));
-    EXPECT_TRUE(S.constraintsSatisfied);
-    EXPECT_LT(S.maxFarDisplacement, 0.5 * 0.08 * size) << toString(mode);
-    const auto sample = planar::sampleDenominator(out, D, 41);
-    EXPECT_FALSE(sample.signChange);
-    EXPECT_LT(S.finalEnergy, S.initialEnergy);
-  }
+  for (Algorithm algorithm : {Algorithm::kGaussNewton, Algorithm::kSlsqp})
+    for (WeightMode mode : {WeightMode::kEuclidean, WeightMode::kParametric}) {
+      Options o;
+      o.algorithm = algorithm;
+      o.weightMode = mode;
+      o.alpha = 0.5;
+      o.beta = 0.0;
+      o.fairingSamples = {49, 49};
+      o.fairingWeight = 1e-2;
+      const Target t = dragNormal(W, 0.5, 0.5, 0.08 * size);
+      const Deformation def(W, D, {t}, o);
+      Summary S;
+      const PlanarWebSurface out = def.solve(&S);
+      EXPECT_TRUE(S.success) << S.message;
+      std::cout << toString(algorithm) << ", " << toString(mode) << ": " << S.message << ", "
+                << S.timeS * 1e3 << " ms, target " << S.targetDistances[0] / size
+                << " of bbox, far " << S.maxFarDisplacement / size << "\n";
+      ASSERT_EQ(S.targetDistances.size(), 1u);
+      EXPECT_LT(S.targetDistances[0], 0.01 * size) << toString(mode) << ": " << S.message;
+      EXPECT_LT((out.point(0.5, 0.5) - t.point).norm(), 0.01 * size);
+      const planar::Cor4Report R = def.constraints().report(out.poleVector());
+      EXPECT_TRUE(R.satisfied);
+      EXPECT_GE(R.minSignedDet, def.epsilon() * (1 - 1e-6));
+      EXPECT_TRUE(S.constraintsSatisfied);
+      EXPECT_LT(S.maxFarDisplacement, 0.5 * 0.08 * size) << toString(mode);
+      const auto sample = planar::sampleDenominator(out, D, 41);
+      EXPECT_FALSE(sample.signChange);
+      EXPECT_LT(S.finalEnergy, S.initialEnergy);
+    }
 }
 
 TEST(Deformation, ConstraintsBindWhenTheTargetWouldCreatePointsAtInfinity) {
   const PlanarWebSurface W = planar::testing::fig5Web();
   const auto D = W.fullDomain();
   const double size = webSize(W, D);
-  Options o;
-  o.fairingSamples = {20, 20};
-  // A huge drag: the Cor. 4 margin must still hold at the result.
-  const Deformation def(W, D, {dragNormal(W, 0.5, 0.5, 3.0 * size)}, o);
-  Summary S;
-  const PlanarWebSurface out = def.solve(&S);
-  const planar::Cor4Report R = def.constraints().report(out.poleVector());
-  EXPECT_TRUE(R.satisfied);
-  EXPECT_GE(R.minSignedDet, def.epsilon() * (1 - 1e-6)) << S.message;
-  EXPECT_TRUE(S.constraintsSatisfied);
-  // The target is out of reach: the constraints, not the target, decide the result.
-  EXPECT_GT(S.targetDistances[0], 0.01 * size);
-  std::cout << "huge drag: " << S.message << ", distance " << S.targetDistances[0] / size
-            << " of bbox, min sign*det " << R.minSignedDet << " eps " << def.epsilon() << "\n";
+  for (Algorithm algorithm : {Algorithm::kGaussNewton, Algorithm::kSlsqp}) {
+    Options o;
+    o.algorithm = algorithm;
+    o.fairingSamples = {20, 20};
+    // A huge drag: the Cor. 4 margin must still hold at the result.
+    const Deformation def(W, D, {dragNormal(W, 0.5, 0.5, 3.0 * size)}, o);
+    Summary S;
+    const PlanarWebSurface out = def.solve(&S);
+    const planar::Cor4Report R = def.constraints().report(out.poleVector());
+    EXPECT_TRUE(R.satisfied);
+    EXPECT_GE(R.minSignedDet, def.epsilon() * (1 - 1e-6)) << S.message;
+    EXPECT_TRUE(S.constraintsSatisfied);
+    // The target is out of reach: the constraints, not the target, decide the result.
+    EXPECT_GT(S.targetDistances[0], 0.01 * size);
+    std::cout << "huge drag: " << S.message << ", distance " << S.targetDistances[0] / size
+              << " of bbox, min sign*det " << R.minSignedDet << " eps " << def.epsilon() << "\n";
+  }
 }
 
 // The Cor. 4 triples of fig5Web, counted from its curves rather than by Cor4Constraints: each
@@ -216,6 +251,7 @@ TEST(Deformation, ScreenedConstraintsStillHoldEverywhere) {
   const auto D = W.fullDomain();
   const double size = webSize(W, D);
   Options o;
+  o.algorithm = Algorithm::kSlsqp;  // screening is SLSQP's
   o.screening = 1.0;
   o.fairingSamples = {20, 20};
   const int tightest = tightestTriples(W, o.screening);
@@ -246,6 +282,138 @@ TEST(Deformation, ScreenedConstraintsStillHoldEverywhere) {
   std::cout << "screened: " << S.rounds << " rounds, " << S.activeConstraints << " of "
             << S.numConstraints << " triples passed to SLSQP (" << tightest
             << " in the first round), " << S.message << "\n";
+}
+
+// The dual active-set QP against the KKT conditions of random problems (some with d = 0
+// infeasible, some with many active constraints).
+TEST(DualQp, SolutionsSatisfyKkt) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 3 + trial % 9, m = 2 + (trial * 7) % 25;
+    Eigen::MatrixXd B(n, n), A(m, n);
+    Eigen::VectorXd g(n), b(m);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) B(i, j) = N(rng);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) A(i, j) = N(rng);
+    for (int i = 0; i < n; ++i) g[i] = 3.0 * N(rng);
+    // A feasible point z: b = A z + slack (slack >= 0), so the QP is feasible.
+    Eigen::VectorXd z(n);
+    for (int i = 0; i < n; ++i) z[i] = N(rng);
+    for (int i = 0; i < m; ++i) b[i] = A.row(i).dot(z) + std::abs(N(rng)) * (trial % 2);
+    const Eigen::MatrixXd H = B * B.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    const QpResult r = solveDualQp(H, g, A, b, 1e-12);
+    ASSERT_TRUE(r.ok) << r.message << " trial " << trial;
+    const Eigen::VectorXd stationarity = H * r.d + g + A.transpose() * r.u;
+    EXPECT_LT(stationarity.norm(), 1e-8 * (1 + g.norm())) << "trial " << trial;
+    for (int i = 0; i < m; ++i) {
+      const double slack = b[i] - A.row(i).dot(r.d);
+      EXPECT_GE(slack, -1e-9 * (1 + A.row(i).norm())) << "primal feasibility, trial " << trial;
+      EXPECT_GE(r.u[i], 0.0) << "dual feasibility, trial " << trial;
+      EXPECT_LT(std::abs(r.u[i] * slack), 1e-8) << "complementarity, trial " << trial;
+    }
+  }
+  // Infeasible: d_0 <= -1 and d_0 >= 1.
+  Eigen::MatrixXd A(2, 2);
+  A << 1, 0, -1, 0;
+  const QpResult r = solveDualQp(Eigen::MatrixXd::Identity(2, 2), Eigen::VectorXd::Zero(2), A,
+                                 Eigen::Vector2d(-1.0, -1.0), 1e-12);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("infeasible"), std::string::npos) << r.message;
+}
+
+// The model Hessian with stride 1 is the Gauss-Newton Hessian; with a coarser stride its fairing
+// part approximates the fine one (the targets' part is exact in both).
+TEST(Deformation, ModelHessianIsGaussNewtonOnASubLattice) {
+  const PlanarWebSurface W = planar::testing::fig5Web();
+  const auto D = W.fullDomain();
+  const Target t = dragNormal(W, 0.5, 0.5, 0.1);
+  Options o;
+  o.fairingSamples = {25, 25};
+  o.hessianStride = 1;
+  const Eigen::VectorXd x = W.poleVector();
+  const Deformation exact(W, D, {t}, o);
+  EXPECT_LT((exact.modelHessian(x) - exact.gaussNewtonHessian(x)).norm(),
+            1e-12 * exact.gaussNewtonHessian(x).norm());
+  // The fairing part alone (no auxiliary targets, a dragged target of tiny weight is exact).
+  o.auxiliary = {0, 0};
+  o.fairingWeight = 1.0;
+  o.hessianStride = 1;
+  const Deformation fine(W, D, {t}, o);
+  const Eigen::MatrixXd Hf = fine.gaussNewtonHessian(x);
+  for (int stride : {2, 3}) {
+    o.hessianStride = stride;
+    const Deformation coarse(W, D, {t}, o);
+    const Eigen::MatrixXd Hc = coarse.modelHessian(x);
+    EXPECT_LT((Hc - Hf).norm(), 0.5 * Hf.norm()) << "stride " << stride;
+    EXPECT_GT((Hc - Hf).norm(), 0.0) << "stride " << stride << " must use fewer samples";
+    EXPECT_LT((coarse.gaussNewtonHessian(x) - Hf).norm(), 1e-12 * Hf.norm());
+  }
+  o.hessianStride = 0;
+  std::string why;
+  EXPECT_FALSE(o.isValid(&why));
+  EXPECT_NE(why.find("hessianStride"), std::string::npos);
+  o.hessianStride = 3;
+  o.hessianRefresh = 0;
+  EXPECT_FALSE(o.isValid(&why));
+  EXPECT_NE(why.find("hessianRefresh"), std::string::npos);
+  o.hessianRefresh = 10;
+  o.nullSpaceTolerance = -1;
+  EXPECT_FALSE(o.isValid(&why));
+  EXPECT_NE(why.find("nullSpaceTolerance"), std::string::npos);
+}
+
+// The drag loop: moving the dragged point a little and solving from the previous result is a
+// warm start that ends at least as low as a cold solve from the initial web, in fewer
+// evaluations; a start without the Cor. 4 margin is not used.
+TEST(Deformation, WarmStartFromThePreviousDragEndsAtLeastAsLow) {
+  const PlanarWebSurface W = planar::testing::fig5Web();
+  const auto D = W.fullDomain();
+  const double size = webSize(W, D);
+  Options o;
+  o.fairingWeight = 1e-2;
+  Deformation def(W, D, {dragNormal(W, 0.5, 0.5, 0.06 * size)}, o);
+  Summary first;
+  const PlanarWebSurface previous = def.solve(&first);
+  ASSERT_TRUE(first.success) << first.message;
+  EXPECT_FALSE(first.warmStart);
+  def.setDraggedPoints({dragNormal(W, 0.5, 0.5, 0.08 * size).point});
+  Summary warm, cold;
+  const PlanarWebSurface a = def.solve(&warm, &previous);
+  const PlanarWebSurface b = def.solve(&cold);
+  EXPECT_TRUE(warm.warmStart);
+  EXPECT_TRUE(warm.success) << warm.message;
+  EXPECT_TRUE(cold.success) << cold.message;
+  EXPECT_LT(warm.evaluations, cold.evaluations);
+  // Eq. 12 has shallow valleys (pole directions the energy hardly sees), so the two solves may
+  // end at different points of one; the warm one must be at least as good.
+  EXPECT_LE(warm.finalEnergy, cold.finalEnergy * (1 + 1e-4));
+  EXPECT_LE(warm.targetDistances[0], cold.targetDistances[0] + 1e-3 * size);
+  EXPECT_TRUE(def.constraints().report(a.poleVector()).satisfied);
+  EXPECT_TRUE(def.constraints().report(b.poleVector()).satisfied);
+  // The moved target is the one the summary measures.
+  EXPECT_NEAR((a.point(0.5, 0.5) - dragNormal(W, 0.5, 0.5, 0.08 * size).point).norm(),
+              warm.targetDistances[0], 1e-12);
+  std::cout << "warm: " << warm.message << "; cold: " << cold.message << "\n";
+  // A start without the Cor. 4 margin ε (0.1 of the initial smallest sign·det) is ignored:
+  // curve 1's poles shrunk to 5% about their centroid scale every determinant by 0.05.
+  Eigen::VectorXd shrunk = W.poleVector();
+  const int first1 = W.poleOffsets()[0], count1 = W.curve(0).numPoles();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i = 0; i < count1; ++i) centroid += shrunk.segment<3>(3 * (first1 + i)) / count1;
+  for (int i = 0; i < count1; ++i)
+    shrunk.segment<3>(3 * (first1 + i)) =
+        centroid + 0.05 * (shrunk.segment<3>(3 * (first1 + i)) - centroid);
+  const PlanarWebSurface tight = W.withPoleVector(shrunk);
+  ASSERT_TRUE(def.constraints().report(shrunk).satisfied);
+  ASSERT_LT(def.constraints().report(shrunk).minSignedDet, def.epsilon());
+  Summary S;
+  def.solve(&S, &tight);
+  EXPECT_FALSE(S.warmStart);
+  EXPECT_TRUE(S.success) << S.message;
+  EXPECT_THROW(def.setDraggedPoints({}), std::invalid_argument);
+  EXPECT_THROW(def.setDraggedPoints({Eigen::Vector3d(0, std::nan(""), 0)}), std::invalid_argument);
 }
 
 TEST(Deformation, BadInputIsRejected) {
