@@ -642,9 +642,10 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
       std::vector<std::unique_ptr<solve::Term>> parts;
       int total = 0;
       for (const auto* curve : curves) {
-        // An evolution's base curve: the rim nearest to it (the first one), not the longest.
+        // The loop the quality figure measures the curve against (an evolution's base curve:
+        // the rim nearest to it, the first one, not the longest).
         const std::vector<int>* loop = &analysis::boundaryLoopFor(
-            L, web.V, *curve, curves.size() > 1 || job.reference.evolution());
+            L, web.V, *curve, curves.size() > 1 || qreq.boundaryNearestLoop);
         std::unique_ptr<solve::Term> t;
         if (job.boundary.mode == "tangent") {
           t = std::make_unique<terms::BoundaryTangentTerm>(*curve, *loop);

@@ -17,6 +17,18 @@ double bboxDiagonal(const std::vector<Eigen::Vector3d>& pts) {
 
 std::string guideName(int k) { return "guide " + std::to_string(k); }
 
+// Where the polyline p with heights h first reaches height `at`: p[s − 1] + f (p[s] − p[s − 1])
+// for the first s with h[s] >= at (its last point if none does).
+template <class P>
+P firstCrossing(const std::vector<P>& p, const std::vector<double>& h, double at) {
+  for (size_t s = 1; s < h.size(); ++s)
+    if (h[s] >= at) {
+      const double f = h[s] > h[s - 1] ? (at - h[s - 1]) / (h[s] - h[s - 1]) : 1.0;
+      return p[s - 1] + std::clamp(f, 0.0, 1.0) * (p[s] - p[s - 1]);
+    }
+  return p.back();
+}
+
 }  // namespace
 
 GuidedSweep::GuidedSweep(const BoundaryCurve& base, const std::vector<const BoundaryCurve*>& guides,
@@ -85,14 +97,8 @@ GuidedSweep::GuidedSweep(const BoundaryCurve& base, const std::vector<const Boun
   for (size_t k = 0; k < from.size(); ++k) {
     const auto& h = heights_[k];
     std::vector<Eigen::Vector3d> part{from[k].front()};
-    for (size_t s = 1; s < h.size(); ++s) {
-      if (h[s] >= height_) {
-        const double f = h[s] > h[s - 1] ? (height_ - h[s - 1]) / (h[s] - h[s - 1]) : 1.0;
-        part.push_back(from[k][s - 1] + std::clamp(f, 0.0, 1.0) * (from[k][s] - from[k][s - 1]));
-        break;
-      }
-      part.push_back(from[k][s]);
-    }
+    for (size_t s = 1; s < h.size() && h[s] < height_; ++s) part.push_back(from[k][s]);
+    part.push_back(firstCrossing(from[k], h, height_));
     parts_.push_back(std::move(part));
   }
 }
@@ -106,17 +112,8 @@ void GuidedSweep::similarity(double h, std::complex<double>& alpha,
                              std::complex<double>& beta) const {
   // Where each guide first reaches height h, in the plane.
   std::vector<std::complex<double>> g(feet_.size());
-  for (size_t k = 0; k < feet_.size(); ++k) {
-    const auto& hk = heights_[k];
-    g[k] = planar_[k].back();
-    for (size_t s = 1; s < hk.size(); ++s)
-      if (hk[s] >= h) {
-        const double f = hk[s] > hk[s - 1] ? (h - hk[s - 1]) / (hk[s] - hk[s - 1]) : 1.0;
-        g[k] = planar_[k][s - 1] + std::clamp(f, 0.0, 1.0) * (planar_[k][s] - planar_[k][s - 1]);
-        break;
-      }
-    if (h <= 0.0) g[k] = feet_[k];
-  }
+  for (size_t k = 0; k < feet_.size(); ++k)
+    g[k] = h <= 0.0 ? feet_[k] : firstCrossing(planar_[k], heights_[k], h);
   if (feet_.size() == 1) {
     alpha = 1.0;
     beta = g[0] - feet_[0];
