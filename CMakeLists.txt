@@ -3,6 +3,7 @@ project(hexweb VERSION 0.1.0 LANGUAGES CXX)
 
 option(HEXWEB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEXWEB_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(HEXWEB_BUILD_PYTHON "Build the Python module hexweb (pybind11-dev, python3-dev)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -11,6 +12,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module (apps/python), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HexwebDependencies)

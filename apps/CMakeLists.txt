@@ -1,4 +1,4 @@
-foreach(dir hexweb bench models)
+foreach(dir hexweb bench models python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -6,3 +6,5 @@ add_library(hexweb::io ALIAS hexweb_io)
 target_include_directories(hexweb_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hexweb_io PUBLIC hexweb::kernel nlohmann_json::nlohmann_json
                       PRIVATE hexweb_warnings)
+# The pipeline library on top of io/ (its own target: io/ itself never runs a solve).
+add_subdirectory(pipeline)

@@ -1,5 +1,6 @@
 #include "io/reference_io.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <BRepAdaptor_Curve.hxx>
@@ -39,8 +40,14 @@
 #include <vector>
 
 #include "io/json_reader.h"
+#include "io/occt_lock.h"
 
 namespace hexweb::io {
+
+std::mutex& occtTranslatorMutex() {
+  static std::mutex m;
+  return m;
+}
 
 namespace {
 
@@ -88,9 +95,20 @@ double diagonalOf(const TopoDS_Shape& shape) {
 // control point is missing or of the wrong type): OSD::SetSignal turns the access violation
 // into an OSD_SIGSEGV exception (a Standard_Failure) thrown at the nearest OCC_CATCH_SIGNALS,
 // which the caller reports as a bad file instead of a crash. Floating-point traps stay off.
+// OSD::SetSignal also takes over SIGINT, SIGHUP, SIGQUIT, SIGTERM, ...: the process's own
+// handlers of every signal but the faults are put back, so Ctrl-C still interrupts (the Python
+// module's KeyboardInterrupt, the CLI's default exit) after a CAD file was read.
 void catchSignalsInOcct() {
   static const bool installed = [] {
+    const int faults[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGSYS};
+    std::vector<std::pair<int, struct sigaction>> kept;
+    for (int sig = 1; sig < 32; ++sig) {
+      if (std::find(std::begin(faults), std::end(faults), sig) != std::end(faults)) continue;
+      struct sigaction old {};
+      if (sigaction(sig, nullptr, &old) == 0) kept.emplace_back(sig, old);
+    }
     OSD::SetSignal(Standard_False);
+    for (const auto& [sig, old] : kept) sigaction(sig, &old, nullptr);
     return true;
   }();
   (void)installed;
@@ -99,6 +117,7 @@ void catchSignalsInOcct() {
 // Reads any STEP/IGES/BREP shape in metres.
 TopoDS_Shape readCad(const fs::path& file) {
   requireFile(file);
+  const std::lock_guard<std::mutex> lock(occtTranslatorMutex());
   const std::string ext = extensionOf(file);
   TopoDS_Shape shape;
   catchSignalsInOcct();

@@ -2,7 +2,8 @@
 # Installs hexweb's build and test dependencies from Debian 12 packages (OpenBLAS is the BLAS
 # behind CHOLMOD's supernodal factorization, several times faster than the reference BLAS;
 # Chromium runs the report.html tests; clang-14 with its sanitizer and libFuzzer runtimes builds
-# scripts/sanitize.sh), then the pinned npm packages of report.html.
+# scripts/sanitize.sh; pybind11 with python3-dev, numpy and pytest build and test the Python
+# module), then the pinned npm packages of report.html.
 # Idempotent: what is present is skipped, so a second run costs a few seconds.
 #   scripts/install-deps.sh            everything, FreeCAD included (needed by the FreeCAD tests)
 #   scripts/install-deps.sh --no-freecad   build dependencies only
@@ -13,7 +14,8 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libocct-data-exchange-dev libtbb-dev libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev
       libopenblas0-pthread
       nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev chromium chromium-driver
-      clang-14 libclang-rt-14-dev libfuzzer-14-dev)
+      clang-14 libclang-rt-14-dev libfuzzer-14-dev
+      pybind11-dev python3-dev python3-numpy python3-pytest)
 # xvfb and xauth: xvfb-run gives the FreeCAD GUI test (tests/apps/freecad_gui) its X display.
 [[ "${1:-}" == "--no-freecad" ]] || pkgs+=(freecad xvfb xauth)
 # npm fetches three.js for report.html (install-viewer-deps.sh); Debian's when there is none.

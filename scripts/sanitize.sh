@@ -15,7 +15,7 @@ export ASAN_OPTIONS="detect_leaks=1:handle_segv=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 start=$(date +%s)
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEXWEB_BUILD_PYTHON=OFF \
   -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DHEXWEB_SANITIZE=ON -DHEXWEB_FUZZ=ON -DHEXWEB_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j2

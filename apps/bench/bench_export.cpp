@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "apps/hexweb/export_command.h"
 #include "io/cad/export.h"
 #include "io/output_dir.h"
+#include "io/pipeline/export.h"
 #include "io/web_io.h"
 
 namespace {
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     const lattice::Web web = files.empty() ? syntheticWeb(116) : io::readWeb(files[0]);
     io::cad::ExportOptions opt;
     if (files.size() > 1) {
-      opt = app::exportOptionsOfJob(files[1]);
+      opt = pipeline::exportOptionsOfJob(files[1]);
     } else {
       opt.step = opt.iges = opt.layout = opt.cutlist = true;
       opt.profiles = io::cad::ProfileOptions{0.05, 0.01};

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "apps/hexweb/export_command.h"
 #include "io/cad/export.h"
+#include "io/pipeline/export.h"
 #include "io/web_io.h"
 
 namespace {
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
     opt.profiles = io::cad::ProfileOptions{0.05, 0.01};
     if (!files.empty()) {
       if (files.size() > 1) {
-        opt = app::exportOptionsOfJob(files[1]);
+        opt = pipeline::exportOptionsOfJob(files[1]);
         if (opt.repetition) rep = *opt.repetition;
       }
       bench(files[0].c_str(), io::readWeb(files[0]), opt, runs, rep);

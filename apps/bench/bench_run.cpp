@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/hexweb/run_job.h"
+#include "io/pipeline/run.h"
 
 using namespace hexweb;
 
@@ -29,9 +29,9 @@ struct Sample {
   double planarity, fairness, proximity;
 };
 
-Sample runOnce(const app::LoadedJob& lj) {
+Sample runOnce(const pipeline::LoadedJob& lj) {
   const auto t0 = std::chrono::steady_clock::now();
-  const app::RunResult r = app::runJob(lj, {});
+  const pipeline::RunResult r = pipeline::runJob(lj, {});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& s = r.summary;
   auto rel = [](const analysis::Figure& f) { return f.applies() ? *f.relative() : NAN; };
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    app::LoadedJob lj = app::loadJob(job);
+    pipeline::LoadedJob lj = pipeline::loadJob(job);
     std::printf("job %s: reference loaded in %.3f s (not included below)\n", job.c_str(),
                 lj.loadSeconds);
     std::vector<Sample> runs;

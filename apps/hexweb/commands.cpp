@@ -6,11 +6,23 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/hexweb/planar_commands.h"
-#include "apps/hexweb/run_job.h"
+#include "io/pipeline/run.h"
 #include "io/report.h"
 #include "io/web_io.h"
 
 namespace hexweb::app {
+
+using pipeline::assignProperties;
+using pipeline::dofOf;
+using pipeline::initialWeb;
+using pipeline::isTrimmedResult;
+using pipeline::LoadedJob;
+using pipeline::loadJob;
+using pipeline::qualityRequest;
+using pipeline::runJob;
+using pipeline::RunResult;
+using pipeline::trimmedQualityRequest;
+using pipeline::writeRunOutputs;
 
 namespace {
 
@@ -46,7 +58,7 @@ int cmdRun(const std::string& jobFile, const std::string& outDir, const CommonFl
       std::fprintf(stderr, " %s %.3e", names[k].c_str(), it.termEnergies[k]);
     std::fprintf(stderr, "\n");
   };
-  const RunResult r = runJob(lj, progress);
+  const RunResult r = runJob(lj, {progress});
   if (!flags.quiet && lj.job.solver.levels == 0)
     std::fprintf(stderr, "hexweb: default solver.levels: %d (from %d vertices, io::levelsFor)\n",
                  r.levels, r.initial.lattice.numVertices());

@@ -5,16 +5,13 @@
 
 #include <filesystem>
 
-#include "io/cad/export_options.h"
+#include "io/pipeline/export.h"
 
 namespace hexweb::app {
 
-// The job's "export" block parsed with io::cad::parseExportOptions (ExportOptions::all() when
-// the job has none). Throws io::InputError naming the job file and the field.
-io::cad::ExportOptions exportOptionsOfJob(const std::filesystem::path& job);
-
-// Reads the web, builds and writes the files into outDir all or nothing. Returns 0; bad input
-// (web, job, options, unwritable outDir) throws io::InputError before anything is written.
+// The CLI over pipeline::exportWeb: reads the web, builds and writes the files into outDir all
+// or nothing. Returns 0; bad input (web, job, options, unwritable outDir) throws
+// io::InputError before anything is written.
 // Progress and a summary go to stderr unless `quiet`.
 int runExportCommand(const std::filesystem::path& web, const std::filesystem::path& job,
                      const std::filesystem::path& outDir, bool quiet);

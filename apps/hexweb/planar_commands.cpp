@@ -11,6 +11,7 @@
 
 #include "io/job.h"
 #include "io/output_dir.h"
+#include "io/pipeline/planar.h"
 #include "io/planar_file.h"
 #include "io/report.h"
 #include "io/report_html.h"
@@ -27,108 +28,6 @@ using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
 Json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-// Prop. 3 sampled denominator and, for curve webs, the Cor. 4 report.
-Json constraintsJson(const io::PlanarFile& P, const std::optional<planar::PlanarWebSurface>& web,
-                     int samples) {
-  Json j = {{"format", "hexweb-planar-constraints/1"}};
-  const planar::ParameterDomain& D = P.domain;
-  if (!web) {
-    // Plane families only: the determinant of the unit normals (no Cor. 4).
-    double lo = 1e300, hi = -1e300;
-    int count = 0;
-    for (int a = 0; a < samples; ++a)
-      for (int b = 0; b < samples; ++b) {
-        const double u = D.u[0] + (D.u[1] - D.u[0]) * a / (samples - 1);
-        const double v = D.v[0] + (D.v[1] - D.v[0]) * b / (samples - 1);
-        if (!D.contains(u, v)) continue;
-        Eigen::Matrix3d A;
-        A.row(0) = P.planes.families[0](u).n;
-        A.row(1) = P.planes.families[1](v).n;
-        A.row(2) = P.planes.families[2](D.c - u - v).n;
-        const double d = A.determinant();
-        lo = std::min(lo, d), hi = std::max(hi, d), ++count;
-      }
-    j["denominator"] = {{"samples", count},
-                        {"min", lo},
-                        {"max", hi},
-                        {"sign_change", lo <= 0 && hi >= 0},
-                        {"of", "unit plane normals"}};
-    j["cor4"] = nullptr;
-    return j;
-  }
-  const planar::DenominatorSample S = planar::sampleDenominator(*web, D, samples);
-  j["denominator"] = {{"samples", S.samples},
-                      {"min", S.min},
-                      {"max", S.max},
-                      {"sign_change", S.signChange},
-                      {"min_abs", S.minAbs},
-                      {"min_abs_at", {S.argMinAbs[0], S.argMinAbs[1]}},
-                      {"of", "det(c1'(u), c2'(v), c3'(c-u-v))"}};
-  const planar::Cor4Constraints C(*web, D);
-  const planar::Cor4Report R = C.report(web->poleVector());
-  Json cor4 = {{"triples", R.numTriples},
-               {"sign", R.sign},
-               {"satisfied", R.satisfied},
-               {"min_signed_det", R.minSignedDet},
-               {"max_signed_det", R.maxSignedDet}};
-  if (R.firstOffending)
-    cor4["first_offending"] = {{"j", R.firstOffending->j},
-                               {"k", R.firstOffending->k},
-                               {"l", R.firstOffending->l},
-                               {"det", R.offendingDet}};
-  else
-    cor4["first_offending"] = nullptr;
-  j["cor4"] = cor4;
-  return j;
-}
-
-// `q` is measureQuality of `web` (its triviality test is the one of every report).
-Json qualityJson(const lattice::Web& web, const analysis::QualityReport& q) {
-  const planar::PlanarityReport Q = planar::webPlanarity(web);
-  Json fam = Json::array();
-  for (int r = 0; r < 3; ++r) {
-    const auto& F = Q.family[r];
-    fam.push_back({{"family", r + 1},
-                   {"polylines", F.polylines},
-                   {"planarity", {{"absolute", F.maxToFitPlane}, {"relative", F.relToFitPlane}}},
-                   {"distance_to_exact_plane",
-                    {{"absolute", F.maxToExactPlane}, {"relative", F.relToExactPlane}}}});
-  }
-  return {{"format", "hexweb-planar-quality/1"},
-          {"vertices", web.lattice.numVertices()},
-          {"bbox_diagonal", Q.bboxDiagonal},
-          {"families", fam},
-          {"triviality", io::trivialityJson(q.triviality)}};
-}
-
-// Writes the common files of a planar web into `out`.
-void addWebFiles(io::OutputDir& out, const io::PlanarFile& P,
-                 const std::optional<planar::PlanarWebSurface>& surface, const lattice::Web& web,
-                 Json* constraints, Json* quality,
-                 std::optional<planar::TrivialityReport>* triviality) {
-  *constraints = constraintsJson(P, surface, 101);
-  const analysis::QualityReport q = analysis::measureQuality(web, {});
-  *quality = qualityJson(web, q);
-  out.add("web.json", io::webToJson(web));
-  out.add("web.obj", io::webToObj(web));
-  if (surface) out.add("curves.json", io::planarToJson(*surface, P.domain, P.h, P.name, P.units));
-  out.add("constraints.json", constraints->dump(1) + "\n");
-  out.add("quality.json", quality->dump(1) + "\n");
-  // The picture beside the numbers: the sampled web coloured by its planarity.
-  out.add("report.html", io::reportHtml(web, q, nullptr, nullptr,
-                                        P.name.empty() ? P.file.filename().string() : P.name));
-  *triviality = q.triviality;
-}
-
-// The common files of the planar web P, sampled, as the folder `dir` (written whole).
-void writeWebFolder(const io::PlanarFile& P, const fs::path& dir, Json* constraints, Json* quality,
-                    std::optional<planar::TrivialityReport>* triviality) {
-  const lattice::Web web = planar::sampleWeb(P.planes, P.domain, P.h);
-  io::OutputDir out(dir);
-  addWebFiles(out, P, P.surface, web, constraints, quality, triviality);
-  out.commit();
-}
 
 template <class F>
 int guarded(const char* command, const fs::path& file, F&& body) {
@@ -174,10 +73,11 @@ void printSummary(const char* what, const Json& constraints, const Json& quality
 
 int runPlanarCommand(const fs::path& file, const fs::path& outDir, bool quiet, bool json) {
   return guarded("planar", file, [&] {
-    const io::PlanarFile P = io::readPlanarFile(file);
-    Json constraints, quality;
-    std::optional<planar::TrivialityReport> triviality;
-    writeWebFolder(P, outDir, &constraints, &quality, &triviality);
+    const pipeline::PlanarResult r = pipeline::planarWeb(io::readPlanarFile(file));
+    pipeline::writePlanarOutputs(r, outDir);
+    const Json& constraints = r.constraints;
+    const Json& quality = r.qualityJson;
+    const std::optional<planar::TrivialityReport>& triviality = r.quality.triviality;
     if (!quiet) printSummary("hexweb planar", constraints, quality, triviality);
     if (json) std::cout << Json{{"constraints", constraints}, {"quality", quality}}.dump(1) << "\n";
     return 0;
@@ -191,60 +91,20 @@ int runDeformCommand(const fs::path& file, const fs::path& outDir, bool quiet, b
   }
   return guarded("deform", file, [&] {
     const io::DeformFile F = io::readDeformFile(file);
-    const deform::Deformation def(*F.planar.surface, F.planar.domain, F.targets, F.options);
-    deform::Summary S;
-    const planar::PlanarWebSurface result = def.solve(&S);
-    io::PlanarFile P = F.planar;
-    P.surface = result;
-    P.planes = planar::PlaneWeb::fromSurface(result);
-    const lattice::Web web = planar::sampleWeb(P.planes, P.domain, P.h);
-    Json targets = Json::array();
-    for (size_t i = 0; i < F.targets.size(); ++i)
-      targets.push_back({{"uv", {F.targets[i].uv[0], F.targets[i].uv[1]}},
-                         {"target", vec(F.targets[i].point)},
-                         {"reached", vec(result.point(F.targets[i].uv[0], F.targets[i].uv[1]))},
-                         {"distance", S.targetDistances[i]}});
-    io::OutputDir out(outDir);
-    Json constraints, quality;
-    std::optional<planar::TrivialityReport> triviality;
-    addWebFiles(out, P, P.surface, web, &constraints, &quality, &triviality);
-    const double diag = quality["bbox_diagonal"].get<double>();
-    Json summary = {{"format", "hexweb-deform-summary/1"},
-                    {"termination", S.termination},
-                    {"algorithm", S.algorithm},
-                    {"success", S.success},
-                    {"message", S.message},
-                    {"evaluations", S.evaluations},
-                    {"iterations", S.iterations},
-                    {"frozen_directions", S.frozenDirections},
-                    {"time_s", S.timeS},
-                    {"initial_energy", S.initialEnergy},
-                    {"final_energy", S.finalEnergy},
-                    {"fairing_energy", S.fairingEnergy},
-                    {"epsilon", S.epsilon},
-                    {"constraints", S.numConstraints},
-                    {"active_constraints", S.activeConstraints},
-                    {"rounds", S.rounds},
-                    {"constraints_satisfied", S.constraintsSatisfied},
-                    {"min_constraint_margin", S.minConstraintMargin},
-                    {"weights", deform::toString(F.options.weightMode)},
-                    {"auxiliary_targets", def.allTargets().size() - F.targets.size()},
-                    {"fairing_samples", def.numFairingSamples()},
-                    {"variables", result.numVariables()},
-                    {"targets", targets},
-                    {"max_auxiliary_displacement", S.maxAuxiliaryDisplacement},
-                    {"max_far_displacement", S.maxFarDisplacement},
-                    {"bbox_diagonal", diag},
-                    {"triviality", quality["triviality"]}};
-    out.add("summary.json", summary.dump(1) + "\n");
-    out.commit();
+    const pipeline::DeformResult D = pipeline::deformWeb(F);
+    pipeline::writeDeformOutputs(D, outDir);
+    const deform::Summary& S = D.summary;
+    const Json& summary = D.summaryJson;
+    const Json& targets = summary["targets"];
+    const double diag = summary["bbox_diagonal"].get<double>();
     if (!quiet) {
       std::fprintf(stderr, "hexweb deform: %s (%.1f ms)\n", S.message.c_str(), S.timeS * 1e3);
       for (const auto& t : targets)
         std::fprintf(stderr, "  target at (%g, %g): distance %.4g (%.3g of bbox)\n",
                      t["uv"][0].get<double>(), t["uv"][1].get<double>(),
                      t["distance"].get<double>(), t["distance"].get<double>() / diag);
-      printSummary("  deformed web", constraints, quality, triviality);
+      printSummary("  deformed web", D.result.constraints, D.result.qualityJson,
+                   D.result.quality.triviality);
     }
     if (json) std::cout << summary.dump(1) << "\n";
     if (!S.success) {
@@ -418,9 +278,7 @@ int runDeformDragCommand(const fs::path& file, const fs::path& outDir, bool quie
       io::PlanarFile P = F.planar;
       P.surface = current;
       P.planes = planar::PlaneWeb::fromSurface(current);
-      Json constraints, quality;
-      std::optional<planar::TrivialityReport> triviality;
-      writeWebFolder(P, outDir, &constraints, &quality, &triviality);
+      pipeline::writePlanarOutputs(pipeline::planarWeb(P), outDir);
     }
     return badLine ? 2 : failedSolve ? 3 : 0;
   });

@@ -18,13 +18,20 @@
 #include <thread>
 #include <vector>
 
-#include "apps/hexweb/run_job.h"
 #include "io/fig11_manifest.h"
 #include "io/job.h"
 #include "io/output_dir.h"
+#include "io/pipeline/run.h"
 #include "io/report.h"
 
 namespace hexweb::app {
+
+using pipeline::initialWeb;
+using pipeline::LoadedJob;
+using pipeline::loadJob;
+using pipeline::runJob;
+using pipeline::RunResult;
+using pipeline::writeRunOutputs;
 
 namespace fs = std::filesystem;
 using OJson = nlohmann::ordered_json;

@@ -35,6 +35,7 @@
 #include <sstream>
 
 #include "io/job.h"
+#include "io/occt_lock.h"
 
 namespace hexweb::io::cad {
 
@@ -42,11 +43,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// OCCT's translators keep their settings in process-wide statics.
-std::mutex& translatorMutex() {
-  static std::mutex m;
-  return m;
-}
+// OCCT's translators keep their settings in process-wide statics (io/occt_lock.h).
+std::mutex& translatorMutex() { return occtTranslatorMutex(); }
 
 // Sets translator statics for one write and puts the old values back afterwards, so other
 // STEP/IGES users in the process see their own settings.

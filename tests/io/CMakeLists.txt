@@ -3,3 +3,4 @@ hexweb_add_test(test_io_job
   LIBS hexweb::io)
 hexweb_add_test(test_io_report SOURCES report_test.cpp LIBS hexweb::io)
 add_subdirectory(cad)
+add_subdirectory(pipeline)

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     std::ofstream(dir / (name + ".json")) << hexweb::io::webToJson(web);
     hexweb::app::runExportCommand(dir / (name + ".json"), dir / "job.json", dir / name, true);
     // What the export made must be what the lattice says; no ribs at all is always wrong here.
-    const auto opts = hexweb::app::exportOptionsOfJob(dir / "job.json");
+    const auto opts = hexweb::pipeline::exportOptionsOfJob(dir / "job.json");
     const auto cad = hexweb::io::cad::buildExport(web, opts);
     if (want.solids == 0 || cad.ribs.size() != want.solids || cad.strips.size() != want.strips ||
         cad.set.members.size() != want.members) {

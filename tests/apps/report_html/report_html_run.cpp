@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "apps/hexweb/run_job.h"
 #include "io/output_dir.h"
+#include "io/pipeline/run.h"
 #include "io/report_html.h"
 
 int main(int argc, char** argv) {
@@ -15,9 +15,9 @@ int main(int argc, char** argv) {
   }
   try {
     using namespace hexweb;
-    const app::LoadedJob lj = app::loadJob(argv[1]);
-    const app::RunResult r = app::runJob(lj, {});
-    app::writeRunOutputs(lj, r, argv[2]);
+    const pipeline::LoadedJob lj = pipeline::loadJob(argv[1]);
+    const pipeline::RunResult r = pipeline::runJob(lj, {});
+    pipeline::writeRunOutputs(lj, r, argv[2]);
     const auto t0 = std::chrono::steady_clock::now();
     const std::string page =
         io::reportHtml(r.web, r.quality, lj.surface.get(), lj.boundary.get(), lj.job.name);

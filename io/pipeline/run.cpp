@@ -1,4 +1,6 @@
-#include "apps/hexweb/run_job.h"
+#include "io/pipeline/run.h"
+
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -33,7 +35,7 @@
 #include "kernel/terms/planar.h"
 #include "kernel/terms/proximity.h"
 
-namespace hexweb::app {
+namespace hexweb::pipeline {
 
 namespace {
 
@@ -225,10 +227,11 @@ lattice::Web sweepWeb(const LoadedJob& lj) {
 
 }  // namespace
 
-LoadedJob loadJob(const std::filesystem::path& jobFile) {
-  const auto t0 = Clock::now();
+namespace {
+
+LoadedJob loadSpec(io::JobSpec spec, Clock::time_point t0) {
   LoadedJob lj;
-  lj.job = io::readJob(jobFile);
+  lj.job = std::move(spec);
   const io::JobSpec& job = lj.job;
   if (!job.reference.surface.empty())
     lj.surface = std::make_unique<reference::Surface>(
@@ -280,6 +283,18 @@ LoadedJob loadJob(const std::filesystem::path& jobFile) {
   }
   lj.loadSeconds = since(t0);
   return lj;
+}
+
+}  // namespace
+
+LoadedJob loadJob(const std::filesystem::path& jobFile) {
+  const auto t0 = Clock::now();
+  return loadSpec(io::readJob(jobFile), t0);
+}
+
+LoadedJob loadJobText(const std::string& text, const std::filesystem::path& origin) {
+  const auto t0 = Clock::now();
+  return loadSpec(io::parseJob(text, origin), t0);
 }
 
 void assignProperties(const io::JobSpec& job, lattice::Web& web, int indexScale) {
@@ -503,9 +518,7 @@ class FigureStall {
 // indexScale: see selected(). With `final`, the fitted planes and circles go into web.info and
 // the job's quality targets may stop the solve.
 solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale, bool final,
-                          double timeLimitS, int maxIterations,
-                          const std::function<void(const solve::IterationInfo&,
-                                                   const std::vector<std::string>&)>& progress) {
+                          double timeLimitS, int maxIterations, const RunControl& control) {
   const io::JobSpec& job = lj.job;
   const lattice::Lattice& L = web.lattice;
   // The figures the level's checks read (targets, the stopping rule), without the Fig. 4 test.
@@ -699,7 +712,8 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   lattice::Web probe = web;
   FigureStall stall(job.solver.stopWhenFiguresStall ? kStallPatience : 0);
   opt.callback = [&](const solve::IterationInfo& it) {
-    if (progress) progress(it, names);
+    if (control.progress) control.progress(it, names);
+    if (control.cancelled()) return false;
     if (!it.accepted) return true;
     if (targets.empty() && !stall.enabled()) return true;
     for (int v = 0; v < probe.V.rows(); ++v)
@@ -717,14 +731,16 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
     return !targetsReached;
   };
   solve::Summary summary;
-  if (atTargets) {
-    summary.termination = solve::Termination::Converged;
+  const bool cancelledBefore = control.cancelled();
+  if (cancelledBefore || atTargets) {  // no iteration: the level's start is its result
+    summary.termination =
+        cancelledBefore ? solve::Termination::UserStopped : solve::Termination::Converged;
     summary.termNames = names;
     summary.initialTermEnergies = summary.finalTermEnergies = problem.termEnergies(problem.x());
     for (double e : summary.finalTermEnergies) summary.finalEnergy += e;
     summary.initialEnergy = summary.finalEnergy;
     summary.numVariables = static_cast<int>(problem.x().size());
-    targetsReached = true;
+    targetsReached = !cancelledBefore;
   } else {
     summary = solve::solveLevenbergMarquardt(problem, opt);
   }
@@ -734,6 +750,8 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   } else if (stalled) {
     summary.termination = solve::Termination::Converged;
     summary.message = stall.message();
+  } else if (summary.termination == solve::Termination::UserStopped && control.cancelled()) {
+    summary.message = "stopped by the caller";
   }
   if (!summary.usable())
     throw io::SolveError(jobName(job) + ": the solve failed (" + summary.message +
@@ -765,9 +783,9 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
 
 }  // namespace
 
-RunResult runJob(const LoadedJob& lj,
-                 const std::function<void(const solve::IterationInfo&,
-                                          const std::vector<std::string>&)>& progress) {
+namespace {
+
+RunResult runJobHere(const LoadedJob& lj, const RunControl& control) {
   const io::JobSpec& job = lj.job;
   RunResult res;
   const auto t0 = Clock::now();
@@ -810,7 +828,7 @@ RunResult runJob(const LoadedJob& lj,
     const int iters =
         job.solver.coarseIterations > 0 ? job.solver.coarseIterations : job.solver.maxIterations;
     const solve::Summary s =
-        solveLevel(lj, level, 1 << k, false, std::max(left, 1e-3), iters, progress);
+        solveLevel(lj, level, 1 << k, false, std::max(left, 1e-3), iters, control);
     coarseNote += (coarseNote.empty() ? "" : ", ") + std::to_string(s.iterations) + " on " +
                   std::to_string(chain[k].numVertices()) + " vertices";
     carried = std::move(level.V);
@@ -819,16 +837,27 @@ RunResult runJob(const LoadedJob& lj,
   if (carried.rows()) res.web.V = lattice::prolongPositions(chain[1], carried, chain[0]);
   const double left = job.solver.timeLimitS - since(tSolve);
   res.summary =
-      solveLevel(lj, res.web, 1, true, std::max(left, 1e-3), job.solver.maxIterations, progress);
+      solveLevel(lj, res.web, 1, true, std::max(left, 1e-3), job.solver.maxIterations, control);
   res.levels = static_cast<int>(chain.size());
   if (!coarseNote.empty()) res.summary.message += " (after coarse levels: " + coarseNote + ")";
+  res.cancelled = res.summary.termination == solve::Termination::UserStopped && control.cancelled();
   res.quality = analysis::measureQuality(res.web, qreq);
   if (job.boundary.enabled && job.boundary.trim && lj.boundary) {
     res.trimmed = true;
     res.trimmedWeb = trimToCurve(job, res.web, *lj.boundary);
     res.trimmedQuality = analysis::measureQuality(res.trimmedWeb, trimmedQualityRequest(lj));
   }
+  res.solveSeconds = since(t0) - res.initSeconds;
   return res;
+}
+
+}  // namespace
+
+RunResult runJob(const LoadedJob& lj, const RunControl& control) {
+  if (control.threads <= 0) return runJobHere(lj, control);
+  // The solve's parallel loops (closest points, figures, assembly) on at most `threads` threads.
+  tbb::task_arena arena(control.threads);
+  return arena.execute([&] { return runJobHere(lj, control); });
 }
 
 analysis::QualityRequest trimmedQualityRequest(const LoadedJob& lj) {
@@ -928,4 +957,4 @@ void writeRunOutputs(const LoadedJob& lj, const RunResult& r, const std::filesys
   out.commit();
 }
 
-}  // namespace hexweb::app
+}  // namespace hexweb::pipeline

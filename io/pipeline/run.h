@@ -1,8 +1,10 @@
 // The main job (ARCHITECTURE.md "Data flow of the main job"): job file -> reference ->
 // lattice and initial web -> Problem of terms -> Levenberg-Marquardt -> Web -> quality.
-// Shared by `hexweb run`, `hexweb check`, `hexweb dof` and the benchmarks.
+// The pipeline library (hexweb::pipeline, io/pipeline/): `hexweb run`, `hexweb check`,
+// `hexweb dof`, `hexweb table`, the Python module, the benchmarks and the tests run jobs here.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -15,7 +17,7 @@
 #include "kernel/reference/surface.h"
 #include "kernel/solve/levenberg_marquardt.h"
 
-namespace hexweb::app {
+namespace hexweb::pipeline {
 
 // A job with its reference geometry loaded.
 struct LoadedJob {
@@ -43,7 +45,11 @@ struct RunResult {
   analysis::QualityReport quality;
   analysis::DofCount dof;
   double initSeconds = 0.0;
-  int levels = 1;  // nested iteration levels solved (solver.levels, or chosen from #V)
+  double solveSeconds = 0.0;  // every level's solve and the final quality figures
+  int levels = 1;             // nested iteration levels solved (solver.levels, or chosen from #V)
+  // RunControl::cancel was set: the solve stopped early (summary.termination UserStopped) and
+  // `web` is where it was then (the coarse level's web prolonged, if it stopped there).
+  bool cancelled = false;
   // boundary.trim: the web cut to the boundary curve (paper Fig. 7) and its figures, measured
   // as for a web that ends at the curve (its vertices to the reference, the curve to its rim).
   bool trimmed = false;
@@ -51,8 +57,25 @@ struct RunResult {
   analysis::QualityReport trimmedQuality;
 };
 
+// What runJob reports while it works, and how its caller stops it.
+using Progress =
+    std::function<void(const solve::IterationInfo&, const std::vector<std::string>& termNames)>;
+struct RunControl {
+  Progress progress;  // after each iteration of each level (may be empty); same thread as runJob
+  // Read after each iteration: once true the solve stops (RunResult::cancelled). May be null.
+  const std::atomic<bool>* cancel = nullptr;
+  // 0: the solve's parallel loops use every core; n > 0: at most n threads (a tbb::task_arena).
+  // Solves run side by side in one process (variants in a thread pool) go fastest with 1: an
+  // arena of the whole machine per solve makes them wait for each other's stolen work.
+  int threads = 0;
+  bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
+};
+
 // Reads and validates the job and its reference files (io::InputError on bad input).
 LoadedJob loadJob(const std::filesystem::path& jobFile);
+// The same for a job given as hexweb-job/1 JSON text (a job built in memory): `origin` stands
+// for its file. Relative paths in it are resolved against origin's folder and messages name it.
+LoadedJob loadJobText(const std::string& text, const std::filesystem::path& origin);
 // The lattice of the job's domain with its initial positions and per-polyline properties.
 // Throws io::InputError when the domain cannot be built (e.g. no interior vertex).
 lattice::Web initialWeb(const LoadedJob& job);
@@ -72,14 +95,13 @@ analysis::QualityRequest trimmedQualityRequest(const LoadedJob& job);
 // in its best-fit plane: a trimmed result (web.json of a trimming job), not the web reaching
 // past the curve (web-untrimmed.json). `hexweb check` measures such a web as runJob does.
 bool isTrimmedResult(const LoadedJob& job, const lattice::Web& web);
-// Optimizes. `progress` receives each iteration (may be empty).
-RunResult runJob(const LoadedJob& job,
-                 const std::function<void(const solve::IterationInfo&,
-                                          const std::vector<std::string>& names)>& progress);
+// Optimizes: the initial web, nested iteration, the trimmed web and the figures. Throws
+// io::InputError (a selection the lattice cannot hold) and io::SolveError (a failed solve).
+RunResult runJob(const LoadedJob& job, const RunControl& control = {});
 // web.json, web.obj, quality.json, report.md, report.html (and the export block's files) into
 // dir, all or nothing. When the job trims, these are of the trimmed web and web-untrimmed.json,
 // web-untrimmed.obj, quality-untrimmed.json hold the optimized web that reaches past the curve.
 void writeRunOutputs(const LoadedJob& job, const RunResult& result,
                      const std::filesystem::path& dir);
 
-}  // namespace hexweb::app
+}  // namespace hexweb::pipeline

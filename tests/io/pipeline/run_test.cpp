@@ -1,9 +1,11 @@
-// The job pipeline's trimming (trimToCurve) and nested iteration (solver.levels) through
-// hexweb_app, without the command line.
-#include "apps/hexweb/run_job.h"
+// The pipeline library (io/pipeline) without the command line: trimming (trimToCurve), nested
+// iteration (solver.levels), jobs given as text, progress and cancel.
+#include "io/pipeline/run.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -69,7 +71,7 @@ TEST(TrimToCurve, KeepsTheWholeTrianglesInsideTheCircle) {
   }
   const reference::BoundaryCurve curve(pts, true);
   const io::JobSpec job = trimJob();
-  const lattice::Web out = app::trimToCurve(job, web, curve);
+  const lattice::Web out = pipeline::trimToCurve(job, web, curve);
   // The polygon's inradius: a safe "inside".
   const double rin = r * std::cos(M_PI / 180);
   auto inside = [&](const Eigen::Vector3d& p) { return (planeCoords(p) - c).norm() < rin; };
@@ -125,7 +127,8 @@ TEST(TrimToCurve, KeepsTheWholeTrianglesInsideTheCircle) {
     const double t = 2.0 * M_PI * k / 60;
     away.push_back(onPlane(100.0 + std::cos(t), 100.0 + std::sin(t)));
   }
-  EXPECT_THROW(app::trimToCurve(job, web, reference::BoundaryCurve(away, true)), io::InputError);
+  EXPECT_THROW(pipeline::trimToCurve(job, web, reference::BoundaryCurve(away, true)),
+               io::InputError);
 }
 
 namespace {
@@ -165,13 +168,13 @@ std::filesystem::path writeGeodesicJob(const io::testing::TempDir& dir, int leve
 
 }  // namespace
 
-TEST(RunJob, NestedIterationOnAGeodesicBoundaryJob) {
+TEST(Pipeline, NestedIterationOnAGeodesicBoundaryJob) {
   io::testing::TempDir dir;
   for (int levels : {1, 3}) {
     const auto t0 = std::chrono::steady_clock::now();
-    const app::LoadedJob lj = app::loadJob(writeGeodesicJob(dir, levels));
+    const pipeline::LoadedJob lj = pipeline::loadJob(writeGeodesicJob(dir, levels));
     ASSERT_EQ(lj.job.solver.levels, levels);
-    const app::RunResult r = app::runJob(lj, {});
+    const pipeline::RunResult r = pipeline::runJob(lj, {});
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_TRUE(r.summary.usable()) << r.summary.message;
     EXPECT_GE(r.web.lattice.numVertices(), 1200);
@@ -204,4 +207,125 @@ TEST(RunJob, NestedIterationOnAGeodesicBoundaryJob) {
                 r.summary.message.c_str(), *r.quality.kappaG.relative(),
                 *r.quality.boundary.relative(), s);
   }
+}
+
+namespace {
+
+// A small planar job on a paraboloid patch given as an OBJ next to the job (relative path).
+std::string planarJobText(const io::testing::TempDir& dir, int maxIterations) {
+  std::ostringstream obj;
+  const int n = 12;
+  for (int a = 0; a <= n; ++a)
+    for (int b = 0; b <= n; ++b) {
+      const double x = -6.0 + 12.0 * a / n, y = -6.0 + 12.0 * b / n;
+      obj << "v " << x << " " << y << " " << 0.05 * x * x - 0.03 * y * y << "\n";
+    }
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      const int v = a * (n + 1) + b + 1;
+      obj << "f " << v << " " << v + n + 1 << " " << v + 1 << "\n"
+          << "f " << v + 1 << " " << v + n + 1 << " " << v + n + 2 << "\n";
+    }
+  dir.write("patch.obj", obj.str());
+  const nlohmann::json job = {
+      {"format", "hexweb-job/1"},
+      {"name", "in-memory"},
+      {"units", "m"},
+      {"reference", {{"surface", "patch.obj"}}},
+      {"lattice", {{"vertices", 400}}},
+      {"init", {{"method", "closest"}}},
+      {"properties",
+       {{{"family", 1}, {"property", "planar"}, {"weight", 1}},
+        {{"family", 2}, {"property", "planar"}, {"weight", 1}},
+        {{"family", 3}, {"property", "planar"}, {"weight", 1}}}},
+      {"fairing", {{{"family", {1, 2, 3}}, {"order", 2}, {"weight", 0.01}}}},
+      {"proximity", {{"weight", 1}}},
+      {"solver", {{"max_iterations", maxIterations}, {"levels", 1}}}};
+  return job.dump(2);
+}
+
+}  // namespace
+
+// A job as text resolves its reference against the origin's folder, and its messages name the
+// origin and the field, as a file's do.
+TEST(Pipeline, JobTextResolvesPathsAndNamesTheOrigin) {
+  io::testing::TempDir dir;
+  const std::string text = planarJobText(dir, 30);
+  const pipeline::LoadedJob lj = pipeline::loadJobText(text, dir / "variant.json");
+  ASSERT_NE(lj.surface, nullptr);
+  EXPECT_EQ(lj.job.name, "in-memory");
+  nlohmann::json bad = nlohmann::json::parse(text);
+  bad["lattice"]["vertices"] = -3;
+  try {
+    pipeline::loadJobText(bad.dump(), dir / "variant.json");
+    FAIL() << "a negative vertex count was accepted";
+  } catch (const io::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("variant.json"), std::string::npos) << m;
+    EXPECT_NE(m.find("lattice.vertices"), std::string::npos) << m;
+  }
+  bad = nlohmann::json::parse(text);
+  bad["reference"]["surface"] = "missing.obj";
+  try {
+    pipeline::loadJobText(bad.dump(), dir / "variant.json");
+    FAIL() << "a missing reference was accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.obj"), std::string::npos) << e.what();
+  }
+}
+
+// Progress sees every iteration with the term names; the same job from the file and from text
+// gives the same web.
+TEST(Pipeline, ProgressAndTextEqualsFile) {
+  io::testing::TempDir dir;
+  const std::string text = planarJobText(dir, 30);
+  const auto file = dir.write("job.json", text);
+  int calls = 0, last = -1;
+  std::vector<std::string> names;
+  pipeline::RunControl control;
+  control.progress = [&](const solve::IterationInfo& it, const std::vector<std::string>& n) {
+    ++calls;
+    EXPECT_GT(it.iteration, last);
+    last = it.iteration;
+    names = n;
+  };
+  const pipeline::RunResult fromFile = pipeline::runJob(pipeline::loadJob(file), control);
+  EXPECT_FALSE(fromFile.cancelled);
+  EXPECT_GE(calls, fromFile.summary.iterations);
+  EXPECT_GT(calls, 0);
+  EXPECT_EQ(names, fromFile.summary.termNames);
+  EXPECT_TRUE(std::any_of(names.begin(), names.end(),
+                          [](const std::string& n) { return n.rfind("planar", 0) == 0; }))
+      << names.size() << " terms, the first " << (names.empty() ? "" : names[0]);
+  const pipeline::RunResult fromText = pipeline::runJob(pipeline::loadJobText(text, file));
+  EXPECT_EQ(fromText.summary.iterations, fromFile.summary.iterations);
+  EXPECT_LT((fromText.web.V - fromFile.web.V).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT(fromFile.solveSeconds, 0.0);
+}
+
+// The cancel flag stops the solve after the iteration it is seen in; the web is where the solve
+// was, finite, and the summary says the caller stopped it. Set before the run, no iteration runs.
+TEST(Pipeline, CancelStopsTheSolve) {
+  io::testing::TempDir dir;
+  const pipeline::LoadedJob lj = pipeline::loadJobText(planarJobText(dir, 200), dir / "job.json");
+  std::atomic<bool> cancel{false};
+  int calls = 0;
+  pipeline::RunControl control;
+  control.cancel = &cancel;
+  control.progress = [&](const solve::IterationInfo&, const std::vector<std::string>&) {
+    if (++calls == 3) cancel = true;
+  };
+  const pipeline::RunResult r = pipeline::runJob(lj, control);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(r.summary.termination, solve::Termination::UserStopped);
+  EXPECT_EQ(r.summary.message, "stopped by the caller");
+  EXPECT_EQ(calls, 3);
+  EXPECT_TRUE(r.web.V.allFinite());
+  EXPECT_GT((r.web.V - r.initial.V).norm(), 0.0);  // three iterations moved it
+
+  cancel = true;
+  const pipeline::RunResult before = pipeline::runJob(lj, control);
+  EXPECT_TRUE(before.cancelled);
+  EXPECT_EQ(before.summary.iterations, 0);
+  EXPECT_EQ((before.web.V - before.initial.V).norm(), 0.0);
 }
