@@ -1,4 +1,4 @@
-# The Python module `hexweb` (pybind11, Debian's python3): hexweb/__init__.py over _core, the
+# The Python module `hexweb` (pybind11, Debian's python3): src/hexweb/__init__.py over _core, the
 # pipeline library. Built into ${PROJECT_BINARY_DIR}/python (PYTHONPATH=build/python), installed
 # into lib/python3.X/dist-packages (HEXWEB_PYTHON_INSTALL_DIR), which Debian's python3 searches
 # under /usr/local.
@@ -27,11 +27,11 @@ set_target_properties(hexweb_python PROPERTIES OUTPUT_NAME _core
 add_custom_target(hexweb_python_files ALL
                   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/python/hexweb
                   COMMAND ${CMAKE_COMMAND} -E copy_if_different
-                          ${CMAKE_CURRENT_SOURCE_DIR}/hexweb/__init__.py
+                          ${CMAKE_CURRENT_SOURCE_DIR}/src/hexweb/__init__.py
                           ${PROJECT_BINARY_DIR}/python/hexweb/__init__.py)
 add_dependencies(hexweb_python hexweb_python_files)
 install(TARGETS hexweb_python LIBRARY DESTINATION ${HEXWEB_PYTHON_INSTALL_DIR}/hexweb)
-install(FILES hexweb/__init__.py DESTINATION ${HEXWEB_PYTHON_INSTALL_DIR}/hexweb)
+install(FILES src/hexweb/__init__.py DESTINATION ${HEXWEB_PYTHON_INSTALL_DIR}/hexweb)
 install(FILES sweep.py README.md DESTINATION share/hexweb/python)
 # `cmake --build build --target bench-python`: four variants in a thread pool against one
 # (apps/bench/bench_python_threads.py; medians).

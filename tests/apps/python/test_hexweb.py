@@ -280,3 +280,20 @@ def test_readme_python_block(tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
     for f in ("out/py-fig06/web.json", "out/py-fig06/quality.json", "out/py-fig06-cad/web.step"):
         assert (tmp_path / f).stat().st_size > 0, f
+
+
+def test_sweep_example(tmp_path):
+    """apps/python/sweep.py: every variant's folder and the summary table."""
+    out = subprocess.run([sys.executable, str(SRC / "apps" / "python" / "sweep.py"), "--vertices",
+                          "400", "700", "--proximity", "1", "2", "-o", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-2000:]
+    with open(tmp_path / "summary.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 4
+    for row in rows:
+        assert row["termination"] in ("converged", "max-iterations"), row
+        assert (tmp_path / row["variant"] / "web.json").exists()
+        assert float(row["planarity"]) < 0.009  # Fig. 11's planarity column, all families planar
+        assert row["trivial"] == "False"
+    assert "| variant |" in (tmp_path / "summary.md").read_text()
