@@ -8,6 +8,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
@@ -319,6 +323,9 @@ py::dict exportWeb(const std::shared_ptr<WebHandle>& web, const std::string& dir
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "hexweb's pipeline library (use the hexweb package, not this module)";
+  // OpenCASCADE's translators print statistics on stdout, which is the script's (as the CLI).
+  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  // The solver's large temporary arrays kept in the heap for reuse, as the CLI does (main.cpp).
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);

@@ -248,6 +248,11 @@ def test_export_writes_what_the_cli_writes(small, tmp_path):
     assert only["files"] == ["web.step"]
     with pytest.raises(hexweb.InputError, match="export"):
         hexweb.export(small, tmp_path / "bad", {"step": "yes"})
+    # The script's stdout stays its own: OCCT's translators print nothing there.
+    quiet = subprocess.run([sys.executable, "-c", "import hexweb, sys; hexweb.export(sys.argv[1], "
+                            "sys.argv[2])", str(tmp_path / "run" / "web.json"),
+                            str(tmp_path / "quiet")], capture_output=True, text=True, check=True)
+    assert quiet.stdout == "" and (tmp_path / "quiet" / "web.igs").exists()
     assert not (tmp_path / "bad").exists()
     # FreeCAD's OCCT reads the STEP back and finds valid shapes, when it is installed.
     fc = pathlib.Path("/usr/lib/freecad-python3/lib")
