@@ -15,14 +15,13 @@ int runExportCommand(const std::filesystem::path& web, const std::filesystem::pa
   if (job.empty()) options.file = web.string();
   const io::cad::ExportSummary s = pipeline::exportWeb(io::readWeb(web), options, outDir);
   if (!quiet) {
-    const std::filesystem::path dir = outDir.has_filename() ? outDir : outDir.parent_path();
     std::string files;
     for (const auto& f : s.files) files += (files.empty() ? "" : ", ") + f;
     std::fprintf(stderr,
                  "hexweb export: %d members, %d ribs, %d strips, %d nodes, %d sheets "
                  "(max strip straightness error %.3g) in %.2f s -> %s: %s\n",
                  s.members, s.ribs, s.strips, s.nodes, s.sheets, s.maxStraightnessError, s.seconds,
-                 dir.string().c_str(), files.c_str());
+                 s.folder.string().c_str(), files.c_str());
     if (s.repetition)
       std::fprintf(stderr,
                    "hexweb export: repetition classes within %g %s%s: %zu member classes for %d "

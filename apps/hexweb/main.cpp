@@ -2,13 +2,7 @@
 // Exit 0 on success, 2 on bad input (message on stderr, nothing written), 3 when a valid input
 // cannot be solved (io::SolveError), 1 on internal failure.
 #include <CLI/CLI.hpp>
-#include <Message.hxx>
-#include <Message_Messenger.hxx>
-#include <Message_PrinterOStream.hxx>
 #include <cstdio>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -21,18 +15,10 @@
 #include "apps/hexweb/table_command.h"
 #include "apps/hexweb/variants_command.h"
 #include "io/job.h"
+#include "io/pipeline/run.h"
 
 int main(int argc, char** argv) {
-#ifdef __GLIBC__
-  // The solver builds large temporary arrays per level and per iteration. Keep freed memory in
-  // the heap for reuse instead of returning it to the system and faulting fresh pages in again
-  // (measured: 15-20% of a 13k-vertex run on a VM).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 64 << 20);
-#endif
-  // OpenCASCADE's translators print statistics on stdout; stdout belongs to --json.
-  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  hexweb::pipeline::prepareProcess();  // malloc kept for reuse, no OCCT output on stdout
   CLI::App app{"hexweb — functional webs for freeform architecture (Deng, Pottmann, Wallner 2011)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hexweb 0.1.0");

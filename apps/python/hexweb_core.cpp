@@ -9,13 +9,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <Message.hxx>
-#include <Message_Messenger.hxx>
-#include <Message_PrinterOStream.hxx>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -323,14 +316,7 @@ py::dict exportWeb(const std::shared_ptr<WebHandle>& web, const std::string& dir
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "hexweb's pipeline library (use the hexweb package, not this module)";
-  // OpenCASCADE's translators print statistics on stdout, which is the script's (as the CLI).
-  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
-  // The solver's large temporary arrays kept in the heap for reuse, as the CLI does (main.cpp).
-#ifdef __GLIBC__
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 64 << 20);
-#endif
+  pipeline::prepareProcess();  // as the CLI's main: malloc kept for reuse, OCCT quiet on stdout
   static py::exception<io::InputError> inputError(m, "InputError", PyExc_ValueError);
   static py::exception<io::SolveError> solveError(m, "SolveError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -43,9 +43,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// OCCT's translators keep their settings in process-wide statics (io/occt_lock.h).
-std::mutex& translatorMutex() { return occtTranslatorMutex(); }
-
 // Sets translator statics for one write and puts the old values back afterwards, so other
 // STEP/IGES users in the process see their own settings.
 class StaticSettings {
@@ -137,7 +134,7 @@ class Document {
 };
 
 void writeStep(Document& d, const std::string& units, const fs::path& path) {
-  std::lock_guard<std::mutex> lock(translatorMutex());
+  std::lock_guard<std::mutex> lock(occtTranslatorMutex());
   STEPControl_Controller::Init();
   // Before the writer exists: it takes the output unit when it makes its model.
   StaticSettings settings;
@@ -229,7 +226,7 @@ void writeWebStep(const CadExport& cad, const fs::path& path) {
 void writeWebIges(const CadExport& cad, const fs::path& path) {
   Document d(cad.units);
   const auto parts = fillWebDocument(cad, d, false);
-  std::lock_guard<std::mutex> lock(translatorMutex());
+  std::lock_guard<std::mutex> lock(occtTranslatorMutex());
   IGESControl_Controller::Init();
   StaticSettings settings;
   settings.set("write.iges.unit", igesUnit(cad.units));
@@ -371,6 +368,7 @@ ExportSummary addExportFiles(const lattice::Web& web, const ExportOptions& optio
   const auto t0 = std::chrono::steady_clock::now();
   const CadExport cad = buildExport(web, options);
   ExportSummary s;
+  s.folder = out.dir();
   if (options.step) {
     writeWebStep(cad, out.stagePath("web.step"));
     s.files.push_back("web.step");

@@ -38,6 +38,7 @@ struct ExportSummary {
   double maxStraightnessError = 0.0;  // over the strips
   double seconds = 0.0;
   std::vector<std::string> files;        // names added to the OutputDir
+  std::filesystem::path folder;          // the OutputDir's folder (OutputDir::dir())
   std::optional<Repetition> repetition;  // the classes, when the options ask for them
 };
 

@@ -2,6 +2,13 @@
 
 #include <tbb/task_arena.h>
 
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -286,6 +293,15 @@ LoadedJob loadSpec(io::JobSpec spec, Clock::time_point t0) {
 }
 
 }  // namespace
+
+void prepareProcess() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
+  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+}
 
 LoadedJob loadJob(const std::filesystem::path& jobFile) {
   const auto t0 = Clock::now();

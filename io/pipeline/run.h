@@ -71,6 +71,13 @@ struct RunControl {
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
 };
 
+// Once per process, before any solve, by the programs that own the process (the CLI's main, the
+// Python module at import): glibc malloc keeps freed memory for reuse (the solver builds large
+// temporary arrays per level and iteration; returning them to the system and faulting fresh
+// pages in cost 15-20% of a 13k-vertex run on a VM), and OpenCASCADE's translators print no
+// statistics on stdout (stdout belongs to `--json` and to a script).
+void prepareProcess();
+
 // Reads and validates the job and its reference files (io::InputError on bad input).
 LoadedJob loadJob(const std::filesystem::path& jobFile);
 // The same for a job given as hexweb-job/1 JSON text (a job built in memory): `origin` stands
