@@ -719,6 +719,9 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   opt.stepTolerance = job.solver.stepTolerance;
   opt.initialLambda = job.solver.initialLambda;
   opt.pcgTolerance = job.solver.pcgTolerance;
+  opt.pcgPreconditioner = job.solver.pcgPreconditioner == "block-jacobi"
+                              ? solve::Options::Preconditioner::BlockJacobi
+                              : solve::Options::Preconditioner::VertexDecoupled;
   opt.linearSolver = job.solver.linearSolver == "direct" ? solve::Options::LinearSolver::Direct
                      : job.solver.linearSolver == "pcg"  ? solve::Options::LinearSolver::Pcg
                                                          : solve::Options::LinearSolver::Auto;

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "kernel/solve/sparse_cholesky.h"
 
@@ -34,8 +36,21 @@ struct TermBuffers {
 
 class NormalEquations {
  public:
-  explicit NormalEquations(const Problem& problem) : problem_(problem) {
+  NormalEquations(const Problem& problem, bool tangentSteps) : problem_(problem) {
     const int n = problem.numVariables();
+    groupOf_.assign(n, -1);
+    if (tangentSteps)
+      for (const auto& t : problem.terms()) t->unitGroups(groups_);
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      const auto [first, size] = groups_[g];
+      if (size < 2 || size > 4 || first < 0 || first + size > n)
+        throw std::logic_error("unit group out of range");
+      for (int k = first; k < first + size; ++k) {
+        if (groupOf_[k] >= 0) throw std::logic_error("unit groups overlap");
+        groupOf_[k] = static_cast<int>(g);
+      }
+    }
+    frames_.assign(16 * groups_.size(), 0.0);
     // The upper triangle's pattern, column by column: every pair a <= b of a static term's
     // block, every declared pair of a dynamic term, and the diagonal. Two passes (count, then
     // fill a flat array) and a sort per column; no per-column vectors, no triplets.
@@ -90,6 +105,7 @@ class NormalEquations {
     diagPos_.resize(n);
     for (int c = 0; c < n; ++c) diagPos_[c] = find(c, c);
     buffers_.resize(problem.terms().size());
+    touches_.assign(problem.terms().size(), 0);
     for (size_t k = 0; k < problem.terms().size(); ++k) layout(k);
   }
 
@@ -110,6 +126,23 @@ class NormalEquations {
     tb.r.resize(tb.rOffset[nb]);
     tb.J.resize(tb.jOffset[nb]);
     tb.pos.resize(tb.pOffset[nb]);
+    // A unit group's variables only as the whole group, in order (see rotateToTangent).
+    bool touches = false;
+    for (int b = 0; b < nb; ++b) {
+      const int* c = t.cols(b);
+      const int m = t.numCols(b);
+      for (int p = 0; p < m; ++p) {
+        const int g = groupOf_[c[p]];
+        if (g < 0) continue;
+        const auto [first, size] = groups_[g];
+        bool whole = c[p] == first && p + size <= m;
+        for (int j = 1; whole && j < size; ++j) whole = c[p + j] == first + j;
+        if (!whole) throw std::logic_error(t.name() + ": block uses part of a unit group");
+        touches = true;
+        p += size - 1;
+      }
+    }
+    touches_[k] = touches;
     tbb::parallel_for(tbb::blocked_range<int>(0, nb, 256), [&](const tbb::blocked_range<int>& rg) {
       for (int b = rg.begin(); b < rg.end(); ++b) {
         const int* c = t.cols(b);
@@ -140,8 +173,10 @@ class NormalEquations {
     });
   }
 
-  // Evaluates all blocks at x. Returns false on a non-finite value.
+  // Evaluates all blocks at x. Returns false on a non-finite value. The Jacobian columns of
+  // unit groups are in tangent coordinates (see rotateToTangent).
   bool evaluate(const Eigen::VectorXd& x) {
+    computeFrames(x);
     bool finite = true;
     for (size_t k = 0; k < buffers_.size(); ++k) {
       const Term& t = *problem_.terms()[k];
@@ -155,6 +190,7 @@ class NormalEquations {
               t.evaluateBlock(b, x.data(), &tb.r[tb.rOffset[b]], &tb.J[tb.jOffset[b]]);
               for (int i = tb.rOffset[b]; i < tb.rOffset[b + 1]; ++i) acc &= std::isfinite(tb.r[i]);
               for (int i = tb.jOffset[b]; i < tb.jOffset[b + 1]; ++i) acc &= std::isfinite(tb.J[i]);
+              if (touches_[k]) rotateToTangent(t, b, &tb.J[tb.jOffset[b]]);
             }
             return acc;
           },
@@ -195,10 +231,77 @@ class NormalEquations {
     }
   }
 
+  // After assemble(): the radial unknown of each unit group decoupled (zero row and column
+  // from the Jacobian) gets a unit diagonal, so its step is 0.
+  void fixRadial() {
+    for (const auto& [first, size] : groups_) H_.valuePtr()[diagPos_[first + size - 1]] = 1.0;
+  }
+
+  // A step in the linear system's unknowns: radial components set to 0.
+  void dropRadial(Eigen::VectorXd& step) const {
+    for (const auto& [first, size] : groups_) step[first + size - 1] = 0.0;
+  }
+
+  // A step in the linear system's unknowns (radial components 0) to the variables' step.
+  void toVariables(Eigen::VectorXd& step) const {
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      const auto [first, m] = groups_[g];
+      const double* Q = &frames_[16 * g];
+      double t[4] = {0.0, 0.0, 0.0, 0.0};
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j + 1 < m; ++j) t[i] += Q[i * m + j] * step[first + j];
+      for (int i = 0; i < m; ++i) step[first + i] = t[i];
+    }
+  }
+
   Eigen::SparseMatrix<double>& H() { return H_; }
   const std::vector<int>& diagPos() const { return diagPos_; }
 
  private:
+  // Per unit group an orthogonal m×m Q (row-major) whose last column is ± the group's current
+  // unit vector: a Householder reflection taking the last axis to it.
+  void computeFrames(const Eigen::VectorXd& x) {
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      const auto [first, m] = groups_[g];
+      double* Q = &frames_[16 * g];
+      double len = 0.0;
+      for (int i = 0; i < m; ++i) len += x[first + i] * x[first + i];
+      len = std::sqrt(len);
+      double w[4] = {0.0, 0.0, 0.0, 0.0};
+      if (len > 0.0) {
+        for (int i = 0; i < m; ++i) w[i] = x[first + i] / len;
+        // w = e ± n̂ with the sign that keeps |w| >= 1.
+        w[m - 1] += w[m - 1] >= 0.0 ? 1.0 : -1.0;
+      }
+      double ww = 0.0;
+      for (int i = 0; i < m; ++i) ww += w[i] * w[i];
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+          Q[i * m + j] = (i == j ? 1.0 : 0.0) - (ww > 0.0 ? 2.0 * w[i] * w[j] / ww : 0.0);
+    }
+  }
+
+  // Replaces the columns of each unit group in block b's Jacobian by J·Q, the tangent
+  // directions first and the radial one (zeroed) last.
+  void rotateToTangent(const Term& t, int b, double* J) const {
+    const int* c = t.cols(b);
+    const int m = t.numCols(b), rows = t.rows(b);
+    for (int p = 0; p < m; ++p) {
+      const int g = groupOf_[c[p]];
+      if (g < 0) continue;
+      const int s = groups_[g].second;
+      const double* Q = &frames_[16 * g];
+      for (int i = 0; i < rows; ++i) {
+        double* Ji = J + i * m + p;
+        double out[4] = {0.0, 0.0, 0.0, 0.0};
+        for (int j = 0; j + 1 < s; ++j)
+          for (int k = 0; k < s; ++k) out[j] += Ji[k] * Q[k * s + j];
+        for (int j = 0; j < s; ++j) Ji[j] = out[j];
+      }
+      p += s - 1;
+    }
+  }
+
   int find(int row, int col) const {
     const int* begin = H_.innerIndexPtr() + H_.outerIndexPtr()[col];
     const int* end = H_.innerIndexPtr() + H_.outerIndexPtr()[col + 1];
@@ -210,39 +313,53 @@ class NormalEquations {
   Eigen::SparseMatrix<double> H_;
   std::vector<int> diagPos_;
   std::vector<TermBuffers> buffers_;
+  std::vector<std::pair<int, int>> groups_;  // unit groups (first, size)
+  std::vector<int> groupOf_;                 // per variable: its unit group or -1
+  std::vector<double> frames_;               // 16 per group
+  std::vector<char> touches_;                // per term: some block uses a unit group
 };
 
-// Solves (H + μD)δ = -g. Direct: CHOLMOD on the whole matrix. PCG: conjugate gradients
-// preconditioned by a CHOLMOD factorization of the same matrix without the couplings between
-// different vertices (fairing, geodesic): the auxiliary variables (planes, circles) couple
-// whole polylines and fill a direct factor nearly densely, while the preconditioner, with
-// vertices reduced to 3×3 blocks, factors in a fraction of the time and keeps every
-// vertex-auxiliary coupling exact. If PCG does not converge, the solver switches to Direct.
+// Solves (H + μD)δ = -g, by one of three methods that the solve escalates through:
+//  - Jacobi: conjugate gradients preconditioned by the block diagonal of H + μD (a vertex's
+//    3×3 block, an auxiliary block such as a plane's (n, u) whole): O(#V) to set up, so an
+//    iteration costs little more than the matrix-vector products. The default with auxiliary
+//    variables.
+//  - Decoupled: conjugate gradients preconditioned by a CHOLMOD factorization of H + μD without
+//    the couplings between different vertices (fairing, geodesic). The auxiliary variables
+//    (planes, circles) couple whole polylines: this keeps every vertex-auxiliary coupling
+//    exact, and its factor grows with the number of polylines squared.
+//  - Direct: CHOLMOD on the whole matrix.
+// When conjugate gradients do not reach the tolerance within the iteration cap, the solve
+// moves to the next method for this and every later iteration.
 class StepSolver {
  public:
-  StepSolver(const Eigen::SparseMatrix<double>& H, int numVertexVars, bool pcg, double tolerance,
-             int maxIterations)
+  enum class Method { Jacobi, Decoupled, Direct };
+
+  StepSolver(const Eigen::SparseMatrix<double>& H, int numVertexVars,
+             const std::vector<std::pair<int, int>>& auxBlocks, Method method, double tolerance,
+             int maxIterations, int jacobiMaxIterations)
       : H_(H),
         nv_(numVertexVars),
-        pcg_(pcg),
+        method_(method),
         tolerance_(tolerance),
-        maxIterations_(maxIterations) {}
+        maxIterations_(maxIterations),
+        jacobiMaxIterations_(jacobiMaxIterations) {
+    // Jacobi blocks: vertices, the auxiliary blocks, and 1×1 for any other variable.
+    const int n = static_cast<int>(H.rows());
+    std::vector<int> blockOf(n, -1);
+    for (int v = 0; 3 * v < numVertexVars; ++v) blocks_.emplace_back(3 * v, 3);
+    for (const auto& b : auxBlocks) blocks_.push_back(b);
+    for (size_t k = 0; k < blocks_.size(); ++k)
+      for (int i = blocks_[k].first; i < blocks_[k].first + blocks_[k].second; ++i)
+        blockOf[i] = static_cast<int>(k);
+    for (int i = 0; i < n; ++i)
+      if (blockOf[i] < 0) blocks_.emplace_back(i, 1);
+  }
 
-  bool analyze() {
-    if (!pcg_) return direct_.analyze(H_);
-    // Pattern of the preconditioner: H without entries between two different vertices.
-    std::vector<Eigen::Triplet<double>> trip;
-    for (int c = 0; c < H_.outerSize(); ++c)
-      for (int k = H_.outerIndexPtr()[c]; k < H_.outerIndexPtr()[c + 1]; ++k) {
-        const int r = H_.innerIndexPtr()[k];
-        if (r < nv_ && c < nv_ && r / 3 != c / 3) continue;
-        keep_.push_back(k);
-        trip.emplace_back(r, c, 0.0);
-      }
-    P_.resize(H_.rows(), H_.cols());
-    P_.setFromTriplets(trip.begin(), trip.end());
-    P_.makeCompressed();
-    return precond_.analyze(P_);
+  bool analyze(Summary& s) {
+    if (method_ == Method::Jacobi) return analyzeJacobi();
+    if (method_ == Method::Decoupled) return analyzeDecoupled();
+    return direct_.analyze(H_);
   }
 
   // Hmu: H + μD in H's pattern. Returns false when the matrix is not positive definite.
@@ -254,7 +371,20 @@ class StepSolver {
       bucket += seconds(t, now);
       t = now;
     };
-    if (pcg_) {
+    if (method_ == Method::Jacobi) {
+      const bool factored = factorJacobi(Hmu);
+      lap(s.timeFactorize);
+      const bool solved = factored && conjugateGradients(Hmu, b, x, s);
+      lap(s.timeSolve);
+      if (solved) return true;
+      if (!factored) return false;  // not positive definite: the caller regularizes more
+      method_ = Method::Decoupled;
+      ++s.pcgFallbacks;
+      const bool analyzed = analyzeDecoupled();
+      lap(s.timeAnalyze);
+      if (!analyzed) return false;
+    }
+    if (method_ == Method::Decoupled) {
       const double* h = Hmu.valuePtr();
       double* p = P_.valuePtr();
       for (size_t k = 0; k < keep_.size(); ++k) p[k] = h[keep_[k]];
@@ -263,8 +393,7 @@ class StepSolver {
       const bool solved = factored && conjugateGradients(Hmu, b, x, s);
       lap(s.timeSolve);
       if (solved) return true;
-      // Fall back to the exact factorization for the rest of the solve.
-      pcg_ = false;
+      method_ = Method::Direct;
       ++s.pcgFallbacks;
       const bool analyzed = direct_.analyze(H_);
       lap(s.timeAnalyze);
@@ -278,22 +407,146 @@ class StepSolver {
     return x.size() == b.size() && x.allFinite();
   }
 
-  bool usesPcg() const { return pcg_; }
+  const char* methodName() const {
+    return method_ == Method::Jacobi      ? "pcg-jacobi"
+           : method_ == Method::Decoupled ? "pcg"
+                                          : "direct";
+  }
   double factorNonZeros() const {
-    return pcg_ ? precond_.factorNonZeros() : direct_.factorNonZeros();
+    if (method_ == Method::Jacobi) {
+      double nz = 0.0;
+      for (const auto& b : blocks_) nz += 0.5 * b.second * (b.second + 1);
+      return nz;
+    }
+    return method_ == Method::Decoupled ? precond_.factorNonZeros() : direct_.factorNonZeros();
   }
 
  private:
+  bool analyzeJacobi() {
+    // Each block's upper-triangle entries in H's values (-1: not in the pattern).
+    blockStart_.assign(blocks_.size() + 1, 0);
+    for (size_t k = 0; k < blocks_.size(); ++k)
+      blockStart_[k + 1] = blockStart_[k] + blocks_[k].second * blocks_[k].second;
+    blockPos_.assign(blockStart_.back(), -1);
+    inverse_.assign(blockStart_.back(), 0.0);
+    const int* outer = H_.outerIndexPtr();
+    const int* inner = H_.innerIndexPtr();
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const auto [first, m] = blocks_[k];
+      for (int j = 0; j < m; ++j) {
+        const int col = first + j;
+        for (int q = outer[col]; q < outer[col + 1]; ++q) {
+          const int row = inner[q];
+          if (row >= first && row <= col) blockPos_[blockStart_[k] + (row - first) * m + j] = q;
+        }
+      }
+    }
+    return true;
+  }
+
+  // A block that is positive definite only in exact arithmetic (a plane of a short polyline at
+  // a small μ) is preconditioned by its diagonal: conjugate gradients need a positive definite
+  // M, not the exact block. False when a diagonal entry is not positive.
+  template <typename Block, typename Out>
+  static bool diagonalInverse(const Block& A, Out& out) {
+    out.setZero();
+    for (int i = 0; i < A.rows(); ++i) {
+      if (!(A(i, i) > 0.0)) return false;
+      out(i, i) = 1.0 / A(i, i);
+    }
+    return true;
+  }
+
+  // Inverts every diagonal block of Hmu. False when a block is not positive definite.
+  bool factorJacobi(const Eigen::SparseMatrix<double>& Hmu) {
+    const double* h = Hmu.valuePtr();
+    return tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, static_cast<int>(blocks_.size()), 1024), true,
+        [&](const tbb::blocked_range<int>& rg, bool ok) {
+          Eigen::MatrixXd B;
+          for (int k = rg.begin(); k < rg.end(); ++k) {
+            const int m = blocks_[k].second;
+            const int* pos = &blockPos_[blockStart_[k]];
+            double* inv = &inverse_[blockStart_[k]];
+            if (m == 3) {
+              Eigen::Matrix3d A;
+              for (int i = 0; i < 3; ++i)
+                for (int j = i; j < 3; ++j)
+                  A(i, j) = A(j, i) = pos[i * 3 + j] >= 0 ? h[pos[i * 3 + j]] : 0.0;
+              Eigen::LLT<Eigen::Matrix3d> llt(A);
+              Eigen::Map<Eigen::Matrix3d> out(inv);
+              if (llt.info() == Eigen::Success)
+                out = llt.solve(Eigen::Matrix3d::Identity());
+              else
+                ok &= diagonalInverse(A, out);
+              continue;
+            }
+            B.resize(m, m);
+            for (int i = 0; i < m; ++i)
+              for (int j = i; j < m; ++j)
+                B(i, j) = B(j, i) = pos[i * m + j] >= 0 ? h[pos[i * m + j]] : 0.0;
+            Eigen::LLT<Eigen::MatrixXd> llt(B);
+            Eigen::Map<Eigen::MatrixXd> out(inv, m, m);
+            if (llt.info() == Eigen::Success)
+              out = llt.solve(Eigen::MatrixXd::Identity(m, m));
+            else
+              ok &= diagonalInverse(B, out);
+          }
+          return ok;
+        },
+        [](bool a, bool b) { return a && b; });
+  }
+
+  bool analyzeDecoupled() {
+    // Pattern of the preconditioner: H without entries between two different vertices.
+    std::vector<Eigen::Triplet<double>> trip;
+    keep_.clear();
+    for (int c = 0; c < H_.outerSize(); ++c)
+      for (int k = H_.outerIndexPtr()[c]; k < H_.outerIndexPtr()[c + 1]; ++k) {
+        const int r = H_.innerIndexPtr()[k];
+        if (r < nv_ && c < nv_ && r / 3 != c / 3) continue;
+        keep_.push_back(k);
+        trip.emplace_back(r, c, 0.0);
+      }
+    P_.resize(H_.rows(), H_.cols());
+    P_.setFromTriplets(trip.begin(), trip.end());
+    P_.makeCompressed();
+    return precond_.analyze(P_);
+  }
+
+  // z = M⁻¹ r for the current preconditioner. False on a failed solve.
+  bool precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+    if (method_ == Method::Decoupled) {
+      z = precond_.solve(r);
+      return z.size() == r.size();
+    }
+    z.resize(r.size());
+    tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(blocks_.size()), 2048),
+                      [&](const tbb::blocked_range<int>& rg) {
+                        for (int k = rg.begin(); k < rg.end(); ++k) {
+                          const auto [first, m] = blocks_[k];
+                          const double* inv = &inverse_[blockStart_[k]];
+                          for (int i = 0; i < m; ++i) {
+                            double acc = 0.0;
+                            for (int j = 0; j < m; ++j) acc += inv[i * m + j] * r[first + j];
+                            z[first + i] = acc;
+                          }
+                        }
+                      });
+    return true;
+  }
+
   bool conjugateGradients(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
                           Eigen::VectorXd& x, Summary& s) {
     const double bnorm = b.norm();
     x.setZero(b.size());
     if (bnorm == 0.0) return true;
-    Eigen::VectorXd r = b, z = precond_.solve(r);
-    if (z.size() != b.size()) return false;
+    Eigen::VectorXd r = b, z;
+    if (!precondition(r, z)) return false;
     Eigen::VectorXd p = z, Ap(b.size());
     double rz = r.dot(z);
-    for (int it = 1; it <= maxIterations_; ++it) {
+    const int cap = method_ == Method::Jacobi ? jacobiMaxIterations_ : maxIterations_;
+    for (int it = 1; it <= cap; ++it) {
       Ap.noalias() = A.selfadjointView<Eigen::Upper>() * p;
       const double pAp = p.dot(Ap);
       if (!(pAp > 0.0)) return false;
@@ -302,7 +555,7 @@ class StepSolver {
       r -= alpha * Ap;
       ++s.pcgIterations;
       if (r.norm() <= tolerance_ * bnorm) return x.allFinite();
-      z = precond_.solve(r);
+      if (!precondition(r, z)) return false;
       const double rzNew = r.dot(z);
       p = z + (rzNew / rz) * p;
       rz = rzNew;
@@ -312,12 +565,15 @@ class StepSolver {
 
   const Eigen::SparseMatrix<double>& H_;
   int nv_;
-  bool pcg_;
+  Method method_;
   double tolerance_;
-  int maxIterations_;
+  int maxIterations_, jacobiMaxIterations_;
   SparseCholesky direct_{true}, precond_{false};
   Eigen::SparseMatrix<double> P_;
   std::vector<int> keep_;
+  std::vector<std::pair<int, int>> blocks_;  // Jacobi blocks (first, size)
+  std::vector<int> blockStart_, blockPos_;
+  std::vector<double> inverse_;  // per block, row-major m×m
 };
 
 double total(const std::vector<double>& e) {
@@ -362,6 +618,7 @@ bool Options::isValid(std::string* message) const {
   if (maxStalled < 1) return fail("max_stalled: expected >= 1");
   if (!(pcgTolerance > 0.0 && pcgTolerance < 1.0)) return fail("pcg_tolerance: expected in (0, 1)");
   if (pcgMaxIterations < 1) return fail("pcg_max_iterations: expected >= 1");
+  if (pcgJacobiMaxIterations < 1) return fail("pcg_jacobi_max_iterations: expected >= 1");
   return true;
 }
 
@@ -396,14 +653,19 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
 
   updateTerms(x);
   lap(s.timeUpdate);
-  NormalEquations ne(problem);
+  NormalEquations ne(problem, options.tangentSteps);
   s.nonZeros = ne.H().nonZeros();
   const bool hasAux = problem.numVariables() > 3 * problem.numVertices();
   const bool pcg = options.linearSolver == Options::LinearSolver::Pcg ||
                    (options.linearSolver == Options::LinearSolver::Auto && hasAux);
-  StepSolver stepSolver(ne.H(), 3 * problem.numVertices(), pcg, options.pcgTolerance,
-                        options.pcgMaxIterations);
-  if (!stepSolver.analyze()) {
+  const auto method = !pcg ? StepSolver::Method::Direct
+                      : options.pcgPreconditioner == Options::Preconditioner::BlockJacobi
+                          ? StepSolver::Method::Jacobi
+                          : StepSolver::Method::Decoupled;
+  StepSolver stepSolver(ne.H(), 3 * problem.numVertices(), problem.auxBlocks(), method,
+                        options.pcgTolerance, options.pcgMaxIterations,
+                        options.pcgJacobiMaxIterations);
+  if (!stepSolver.analyze(s)) {
     s.message = "CHOLMOD analysis failed";
     return s;
   }
@@ -445,6 +707,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       }
       lap(s.timeEvaluate);
       ne.assemble(g);
+      ne.fixRadial();
       hValues = Eigen::Map<const Eigen::VectorXd>(ne.H().valuePtr(), ne.H().nonZeros());
       lap(s.timeAssemble);
       needEvaluate = false;
@@ -478,17 +741,19 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       }
       continue;
     }
+    // Predicted decrease of the Gauss-Newton model, -(2gᵀδ + δᵀHδ) with H without μD (the
+    // step may be inexact, so δᵀHδ is computed, not inferred), in the system's unknowns.
+    ne.dropRadial(delta);
+    std::copy(hValues.data(), hValues.data() + hValues.size(), h);
+    const double predicted =
+        -(2.0 * g.dot(delta) + delta.dot(ne.H().selfadjointView<Eigen::Upper>() * delta));
+    const double stepNorm = delta.norm();
+    ne.toVariables(delta);
     xNew = x + delta;
     for (const auto& t : problem.terms()) t->project(xNew.data());
     std::vector<double> eNew = problem.termEnergies(xNew);
     const double energyNew = total(eNew);
     lap(s.timeEvaluate);
-    // Predicted decrease of the Gauss-Newton model, -(2gᵀδ + δᵀHδ) with H without μD (the
-    // step may be inexact, so δᵀHδ is computed, not inferred).
-    std::copy(hValues.data(), hValues.data() + hValues.size(), h);
-    const double predicted =
-        -(2.0 * g.dot(delta) + delta.dot(ne.H().selfadjointView<Eigen::Upper>() * delta));
-    const double stepNorm = delta.norm();
     info.stepNorm = stepNorm;
     info.mu = mu;
     if (std::isfinite(energyNew) && energyNew < energy) {
@@ -566,7 +831,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   }
   s.finalTermEnergies = energies;
   s.finalEnergy = energy;
-  s.linearSolver = stepSolver.usesPcg() ? "pcg" : "direct";
+  s.linearSolver = stepSolver.methodName();
   s.timeTotal = seconds(t0, Clock::now());
   return s;
 }

@@ -35,11 +35,29 @@ struct Options {
   // auxiliary variables (planes, circles), else Direct. Default Auto.
   enum class LinearSolver { Auto, Direct, Pcg };
   LinearSolver linearSolver = LinearSolver::Auto;
+  // PCG's preconditioner. VertexDecoupled: CHOLMOD on JᵀJ + μD without vertex-vertex
+  // couplings (falls back to Direct when PCG does not converge within pcgMaxIterations); its
+  // factor grows with the square of the number of polylines. BlockJacobi: the diagonal blocks
+  // of JᵀJ + μD (a vertex, a plane), O(#V); when PCG does not converge within
+  // pcgJacobiMaxIterations the solve moves on to VertexDecoupled. Measured on the planar dome
+  // web from the closest start, single level: with pcgTolerance 0.1 it reaches planarity 1e-5
+  // in 12 iterations and 1.3 s of solve at 20k vertices (VertexDecoupled at 1e-3: 53
+  // iterations, 32 s); not the default because 0.1 stalls other jobs (a 900-vertex planar
+  // wave web stops at planarity 1.8e-4 after 6 iterations). Default VertexDecoupled.
+  enum class Preconditioner { VertexDecoupled, BlockJacobi };
+  Preconditioner pcgPreconditioner = Preconditioner::VertexDecoupled;
   // PCG stops at |residual| <= pcgTolerance·|rhs| (an inexact Gauss-Newton step; the energy
   // model's decrease is computed from the step taken). Default 1e-3.
   double pcgTolerance = 1e-3;
-  // PCG iterations before falling back to Direct. Default 300.
+  // PCG iterations before falling back, VertexDecoupled and BlockJacobi. Defaults 300, 1000.
   int pcgMaxIterations = 300;
+  int pcgJacobiMaxIterations = 1000;
+  // Steps unit-norm auxiliary variables (Term::unitGroups: plane normals) in their tangent
+  // space, the projective retraction of a manifold parametrization; false: in all their
+  // coordinates, the norm held by the terms' normalization residuals and project(). Default
+  // false (measured on the planar dome web, 5k and 20k vertices: the same iterations to
+  // planarity 1e-5 either way).
+  bool tangentSteps = false;
   // Called after each iteration (progress, cancellation: return false to stop).
   std::function<bool(const struct IterationInfo&)> callback;
 
@@ -83,9 +101,9 @@ struct Summary {
   int numResiduals = 0;
   long nonZeros = 0;            // in the upper triangle of JᵀJ
   double factorNonZeros = 0.0;  // in the Cholesky factor L (of the preconditioner for pcg)
-  std::string linearSolver;     // "direct" or "pcg" (at the end)
+  std::string linearSolver;     // "pcg-jacobi", "pcg" or "direct" (at the end)
   long pcgIterations = 0;       // conjugate-gradient iterations in all
-  int pcgFallbacks = 0;         // times PCG did not converge and Direct took over
+  int pcgFallbacks = 0;         // times PCG did not converge and the next method took over
   bool usable() const { return termination != Termination::Failure; }
 };
 

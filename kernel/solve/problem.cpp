@@ -14,6 +14,7 @@ int Problem::addVariables(const std::vector<double>& initial) {
   const int first = numVariables();
   x_.conservativeResize(first + static_cast<Eigen::Index>(initial.size()));
   for (size_t k = 0; k < initial.size(); ++k) x_[first + static_cast<Eigen::Index>(k)] = initial[k];
+  if (!initial.empty()) auxBlocks_.emplace_back(first, static_cast<int>(initial.size()));
   return first;
 }
 

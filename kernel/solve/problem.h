@@ -16,8 +16,12 @@ class Problem {
   // V: #V by 3 initial vertex positions.
   explicit Problem(const Eigen::MatrixX3d& V);
 
-  // Reserves `count` auxiliary variables with initial values; returns the first index.
+  // Reserves auxiliary variables with initial values; returns the first index. The variables
+  // of one call form a block (a plane, a circle): the block-Jacobi preconditioner inverts it
+  // whole.
   int addVariables(const std::vector<double>& initial);
+  // The auxiliary blocks (first, size), one per addVariables call.
+  const std::vector<std::pair<int, int>>& auxBlocks() const { return auxBlocks_; }
   Term& addTerm(std::unique_ptr<Term> term);
 
   int numVertices() const { return numVertices_; }
@@ -33,6 +37,7 @@ class Problem {
  private:
   int numVertices_ = 0;
   Eigen::VectorXd x_;
+  std::vector<std::pair<int, int>> auxBlocks_;
   std::vector<std::unique_ptr<Term>> terms_;
 };
 

@@ -700,9 +700,11 @@ const BadJob kBadJobs[] = {
      },
      "init.method: expected \"project\" for domain \"cylinder\""},
     {"no_surface_no_boundary", [](J& j) { j["reference"] = J::object(); },
-     "reference: expected a \"surface\" and/or a \"boundary\", or a \"base\" and \"guides\", got none"},
+     "reference: expected a \"surface\" and/or a \"boundary\", or a \"base\" and \"guides\", got "
+     "none"},
     {"no_reference", [](J& j) { j.erase("reference"); },
-     "reference: expected an object with a \"surface\" and/or a \"boundary\", or a \"base\" and \"guides\", got nothing"},
+     "reference: expected an object with a \"surface\" and/or a \"boundary\", or a \"base\" and "
+     "\"guides\", got nothing"},
     {"proximity_without_surface",
      [](J& j) {
        j["reference"] = J::parse(R"({"boundary": "curves/edge.json"})");
@@ -753,6 +755,8 @@ const BadJob kBadJobs[] = {
      "solver.coarse_iterations: expected an integer in [1, 100000000], got -3"},
     {"solver_coarse_iterations_string", [](J& j) { j["solver"]["coarse_iterations"] = "50"; },
      "solver.coarse_iterations: expected an integer in [1, 100000000], got \"50\""},
+    {"solver_pcg_preconditioner", [](J& j) { j["solver"]["pcg_preconditioner"] = "ilu"; },
+     "solver.pcg_preconditioner: expected one of"},
     {"unknown_solver_key", [](J& j) { j["solver"]["level"] = 2; },
      "solver.level: expected one of the keys max_iterations"},
     {"export_step_string", [](J& j) { j["export"]["step"] = "yes"; },

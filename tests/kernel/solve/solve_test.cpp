@@ -147,3 +147,125 @@ TEST(Solve, PlanarizesNoisyPolylines) {
   EXPECT_EQ(s.termNames.size(), 1u);
   EXPECT_GT(s.timeFactorize, 0.0);
 }
+
+// Points exactly in the plane z = 0 (fixed by anchors) and a plane variable started at the
+// normal n = (sin θ, 0, cos θ): linearized in the tangent space of n, the residuals vᵀn - u are
+// met exactly by the step t = -tan θ along (cos θ, 0, -sin θ), and the projective retraction
+// (n + Bt)/|n + Bt| is (0, 0, 1). So one tangent Gauss-Newton step (μ negligible) lands on the
+// plane, whatever θ: a check of the tangent frames and of the step's way back to the
+// variables.
+TEST(Solve, TangentStepOfAPlaneNormalIsExactForPlanarPoints) {
+  const auto L = lattice::Lattice::parallelogram(1, 9);
+  Eigen::MatrixX3d V(9, 3);
+  for (int v = 0; v < 9; ++v) V.row(v) << (v % 3) - 1.0, (v / 3) - 1.0, 0.0;
+  for (double theta : {0.3, 0.9, 1.3}) {
+    solve::Problem pb(V);
+    std::vector<const lattice::Polyline*> pls;
+    for (const auto& pl : L.polylines(1)) pls.push_back(&pl);
+    ASSERT_EQ(pls.size(), 1u);
+    pb.addTerm(std::make_unique<terms::PlanarTerm>(pb, pls, terms::PlaneKind::Free, 1.0, "planar"))
+        .setNormalizedWeight(1.0);
+    std::vector<int> vars;
+    std::vector<double> targets;
+    for (int k = 0; k < 27; ++k) {
+      vars.push_back(k);
+      targets.push_back(V(k / 3, k % 3));
+    }
+    pb.addTerm(std::make_unique<AnchorTerm>(vars, targets)).setWeight(1e6);
+    const int f = 27;  // the plane's variables follow the vertices
+    pb.x()[f] = std::sin(theta), pb.x()[f + 1] = 0.0, pb.x()[f + 2] = std::cos(theta);
+    pb.x()[f + 3] = 0.0;
+    solve::Options opt;
+    opt.maxIterations = 1;
+    opt.initialLambda = 1e-14;
+    opt.tangentSteps = true;
+    opt.linearSolver = solve::Options::LinearSolver::Direct;
+    const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
+    ASSERT_TRUE(s.usable()) << s.message;
+    EXPECT_EQ(s.acceptedSteps, 1);
+    EXPECT_NEAR(pb.x()[f], 0.0, 1e-9) << theta;
+    EXPECT_NEAR(pb.x()[f + 1], 0.0, 1e-9) << theta;
+    EXPECT_NEAR(std::abs(pb.x()[f + 2]), 1.0, 1e-12) << theta;
+    EXPECT_NEAR(pb.x()[f + 3], 0.0, 1e-9) << theta;
+  }
+}
+
+namespace {
+// r = x_a - x_b for pairs (a, b): links auxiliary variables to vertex coordinates.
+class LinkTerm : public solve::Term {
+ public:
+  explicit LinkTerm(const std::vector<std::pair<int, int>>& pairs) {
+    for (const auto& [a, b] : pairs) addBlock(1, {a, b});
+  }
+  std::string name() const override { return "link"; }
+  void evaluateBlock(int b, const double* x, double* r, double* J) const override {
+    r[0] = x[cols(b)[0]] - x[cols(b)[1]];
+    if (J) J[0] = 1.0, J[1] = -1.0;
+  }
+};
+}  // namespace
+
+// A quadratic with auxiliary blocks (two of three variables, each linked to vertex coordinates
+// and anchored): every linear-solver path — PCG with the block-Jacobi preconditioner, PCG with
+// the vertex-decoupled one, the direct factor — reaches the energy of the dense normal
+// equations.
+TEST(Solve, EveryLinearSolverMatchesDenseNormalEquations) {
+  const auto L = lattice::Lattice::parallelogram(1, 12);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixX3d V(12, 3);
+  for (int v = 0; v < 12; ++v) {
+    const double a = u(rng);
+    const double b = u(rng);
+    const double c = u(rng);
+    V.row(v) << a, b, c;
+  }
+  using Choice = std::pair<solve::Options::LinearSolver, solve::Options::Preconditioner>;
+  for (const Choice& choice :
+       {Choice{solve::Options::LinearSolver::Pcg, solve::Options::Preconditioner::BlockJacobi},
+        Choice{solve::Options::LinearSolver::Pcg, solve::Options::Preconditioner::VertexDecoupled},
+        Choice{solve::Options::LinearSolver::Direct,
+               solve::Options::Preconditioner::BlockJacobi}}) {
+    solve::Problem pb(V);
+    std::vector<const lattice::Polyline*> pls = {&L.polylines(1)[0]};
+    pb.addTerm(std::make_unique<terms::FairingTerm>(pls, 2, "fair")).setWeight(3.0);
+    const int a0 = pb.addVariables({0.1, 0.2});
+    const int a1 = pb.addVariables({-0.3, 0.4, 0.5});
+    ASSERT_EQ(pb.auxBlocks().size(), 2u);
+    const std::vector<std::pair<int, int>> links = {
+        {a0, 0}, {a0 + 1, 7}, {a1, 13}, {a1 + 1, 20}, {a1 + 2, 35}};
+    pb.addTerm(std::make_unique<LinkTerm>(links)).setWeight(2.0);
+    std::vector<int> vars = {a0, a0 + 1, a1, a1 + 1, a1 + 2, 3, 11, 28};
+    std::vector<double> targets = {0.5, -0.5, 0.25, 1.0, -1.0, 0.3, -0.2, 0.6};
+    pb.addTerm(std::make_unique<AnchorTerm>(vars, targets)).setWeight(0.7);
+    const int n = pb.numVariables();
+    ASSERT_EQ(n, 41);
+    // Dense reference: 3‖Ax‖² + 2‖Cx‖² + 0.7‖Bx - t‖².
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(30, n), C = Eigen::MatrixXd::Zero(5, n),
+                    B = Eigen::MatrixXd::Zero(8, n);
+    int row = 0;
+    for (int s = 0; s + 2 < 12; ++s)
+      for (int c = 0; c < 3; ++c, ++row)
+        A(row, 3 * s + c) = 1, A(row, 3 * (s + 1) + c) = -2, A(row, 3 * (s + 2) + c) = 1;
+    for (int k = 0; k < 5; ++k) C(k, links[k].first) = 1, C(k, links[k].second) = -1;
+    Eigen::VectorXd t(8);
+    for (int k = 0; k < 8; ++k) B(k, vars[k]) = 1, t[k] = targets[k];
+    const Eigen::MatrixXd H =
+        3 * A.transpose() * A + 2 * C.transpose() * C + 0.7 * B.transpose() * B;
+    const Eigen::VectorXd x = H.completeOrthogonalDecomposition().solve(0.7 * B.transpose() * t);
+    const double eExpected =
+        3 * (A * x).squaredNorm() + 2 * (C * x).squaredNorm() + 0.7 * (B * x - t).squaredNorm();
+    solve::Options opt;
+    opt.functionTolerance = 1e-15;
+    opt.pcgTolerance = 1e-10;
+    opt.linearSolver = choice.first;
+    opt.pcgPreconditioner = choice.second;
+    const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
+    ASSERT_TRUE(s.usable()) << s.message;
+    EXPECT_NEAR(s.finalEnergy, eExpected, 1e-9 * std::max(1.0, eExpected)) << s.linearSolver;
+    EXPECT_EQ(s.linearSolver, choice.first == solve::Options::LinearSolver::Direct ? "direct"
+                              : choice.second == solve::Options::Preconditioner::BlockJacobi
+                                  ? "pcg-jacobi"
+                                  : "pcg");
+  }
+}
