@@ -445,8 +445,8 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (!sol) return;
   sol->requireObject({"max_iterations", "time_limit_s", "function_tolerance", "gradient_tolerance",
                       "step_tolerance", "initial_lambda", "targets", "linear_solver",
-                      "pcg_tolerance", "pcg_preconditioner", "levels", "coarse_iterations",
-                      "stop"});
+                      "pcg_tolerance", "pcg_early_tolerance", "pcg_preconditioner", "levels",
+                      "coarse_iterations", "stop"});
   SolverSpec& s = job.solver;
   if (const auto v = sol->find("max_iterations")) s.maxIterations = v->toInt(1, 100'000'000);
   if (const auto v = sol->find("time_limit_s")) s.timeLimitS = v->toPositive();
@@ -460,11 +460,16 @@ void readSolver(const JsonNode& root, JobSpec& job) {
     s.stopWhenFiguresStall = v->toChoice({"figures", "energy"}) == "figures";
   if (const auto v = sol->find("linear_solver"))
     s.linearSolver = v->toChoice({"auto", "direct", "pcg"});
+  if (const auto v = sol->find("pcg_early_tolerance")) {
+    s.pcgEarlyTolerance = v->toFinite();
+    if (!(s.pcgEarlyTolerance >= 0.0 && s.pcgEarlyTolerance < 1.0))
+      v->fail("a number in [0, 1)", describeJson(v->json()));
+  }
   if (const auto v = sol->find("pcg_preconditioner"))
     s.pcgPreconditioner = v->toChoice({"vertex-decoupled", "block-jacobi"});
   if (const auto v = sol->find("pcg_tolerance")) {
     s.pcgTolerance = v->toPositive();
-    if (s.pcgTolerance >= 1.0) v->fail("expected a number in (0, 1)", describeJson(v->json()));
+    if (s.pcgTolerance >= 1.0) v->fail("a number in (0, 1)", describeJson(v->json()));
   }
   if (const auto t = sol->find("targets")) {
     t->requireObject({"max_kappa_g", "planarity", "circularity", "fairness_ii", "fairness_iii",

@@ -407,6 +407,7 @@ class StepSolver {
     return x.size() == b.size() && x.allFinite();
   }
 
+  void setTolerance(double t) { tolerance_ = t; }
   const char* methodName() const {
     return method_ == Method::Jacobi      ? "pcg-jacobi"
            : method_ == Method::Decoupled ? "pcg"
@@ -618,6 +619,8 @@ bool Options::isValid(std::string* message) const {
   if (maxStalled < 1) return fail("max_stalled: expected >= 1");
   if (!(pcgTolerance > 0.0 && pcgTolerance < 1.0)) return fail("pcg_tolerance: expected in (0, 1)");
   if (pcgMaxIterations < 1) return fail("pcg_max_iterations: expected >= 1");
+  if (!(pcgEarlyTolerance >= 0.0 && pcgEarlyTolerance < 1.0))
+    return fail("pcg_early_tolerance: expected in [0, 1)");
   if (pcgJacobiMaxIterations < 1) return fail("pcg_jacobi_max_iterations: expected >= 1");
   return true;
 }
@@ -689,6 +692,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   Eigen::VectorXd g, delta, xNew;
   Eigen::VectorXd hValues;
   double mu = -1.0, nu = 2.0;
+  bool early = options.pcgEarlyTolerance > 0.0;  // see Options::pcgEarlyTolerance
   int rejected = 0;
   bool needEvaluate = true;
   s.termination = Termination::MaxIterations;
@@ -727,6 +731,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
     const double floor = std::max(1e-12 * dmax, std::numeric_limits<double>::min());
     for (int p : ne.diagPos()) h[p] += mu * std::max(hValues[p], floor);
     ++s.iterations;
+    stepSolver.setTolerance(early ? options.pcgEarlyTolerance : options.pcgTolerance);
     const bool ok = stepSolver.solve(ne.H(), -g, delta, s);
     tick = Clock::now();  // the step solver timed its own phases
     IterationInfo info;
@@ -770,17 +775,17 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       const double before = energy;
       energy = total(energies);
       lap(s.timeEvaluate);
+      if (energy >= before) early = false;
       // With closest-point terms the energy after update() may rise; keep the best iterate
       // and stop once it has not improved for a few accepted steps.
+      bool stop = false;
       if (energy < bestEnergy * (1.0 - options.functionTolerance)) {
         bestEnergy = energy;
         bestX = x;
         bestEnergies = energies;
         stalled = 0;
-      } else if (++stalled >= options.maxStalled) {
-        s.termination = Termination::Converged;
-        s.message = "energy stalled (closest-point updates no longer improve it)";
-        break;
+      } else {
+        stop = ++stalled >= options.maxStalled;
       }
       needEvaluate = true;
       info.accepted = true;
@@ -791,6 +796,11 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       if (options.callback && !options.callback(info)) {
         s.termination = Termination::UserStopped;
         s.message = "stopped by the caller";
+        break;
+      }
+      if (stop) {  // reported above like every accepted iteration
+        s.termination = Termination::Converged;
+        s.message = "energy stalled (closest-point updates no longer improve it)";
         break;
       }
       if (decrease <= options.functionTolerance * before) {
@@ -804,6 +814,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
         break;
       }
     } else {
+      early = false;  // a rejected truncated step: exact steps from here on
       mu *= nu;
       nu *= 2.0;
       info.x = x.data();

@@ -49,6 +49,16 @@ struct Options {
   // PCG stops at |residual| <= pcgTolerance·|rhs| (an inexact Gauss-Newton step; the energy
   // model's decrease is computed from the step taken). Default 1e-3.
   double pcgTolerance = 1e-3;
+  // When > 0: the PCG tolerance from the start for as long as every step is accepted and
+  // lowers the energy also after the terms' update() (closest points recomputed);
+  // pcgTolerance from the first step that does not. Truncated conjugate gradients regularize
+  // the step themselves (as in a Steihaug trust region) where every vertex is held by a
+  // reference: the planar dome web (20k vertices, closest start, one level, block Jacobi)
+  // reaches planarity 1e-5 in 12 iterations at 0.1, all accepted, and in 53 at 1e-3. Where
+  // truncated steps stop paying (rejected, or sliding vertices along a coarse reference's
+  // tangent planes faster than the closest points follow) the solve goes on with exact steps.
+  // Default 0 (off).
+  double pcgEarlyTolerance = 0.0;
   // PCG iterations before falling back, VertexDecoupled and BlockJacobi. Defaults 300, 1000.
   int pcgMaxIterations = 300;
   int pcgJacobiMaxIterations = 1000;

@@ -91,6 +91,7 @@ try:
     diag = surface.BoundBox.DiagonalLength
     check(worst < 1e-3 * diag, "members on the surface: %.3g mm off, diagonal %.3g mm"
           % (worst, diag))
+    print("members on the surface: worst %.3g mm off, diagonal %.3g mm" % (worst, diag))
     # Each member has as many edges as its polyline.
     by_label = {hf._member_name(p): p for p in expected}
     for m in members[:10]:

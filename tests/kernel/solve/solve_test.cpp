@@ -125,20 +125,38 @@ TEST(Solve, InvalidOptionsAreReported) {
   EXPECT_NE(msg.find("time_limit_s"), std::string::npos);
 }
 
-TEST(Solve, PlanarizesNoisyPolylines) {
-  const auto L = lattice::Lattice::parallelogram(8, 8);
-  std::mt19937 rng(3);
+namespace {
+// Lattice points on the parabolic cylinder z = 0.1 a² with noise of 0.05: any polyline can be
+// made planar exactly, so a solve of the planar term alone ends at energy 0.
+Eigen::MatrixX3d noisySheet(const lattice::Lattice& L, unsigned seed) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 0.05);
   Eigen::MatrixX3d V(L.numVertices(), 3);
   for (int v = 0; v < L.numVertices(); ++v) {
     const double a = L.ij(v).i, b = L.ij(v).j;
-    V.row(v) << a + 0.5 * b + n(rng), 0.87 * b + n(rng), 0.1 * a * a + n(rng);
+    const double e0 = n(rng);
+    const double e1 = n(rng);
+    const double e2 = n(rng);
+    V.row(v) << a + 0.5 * b + e0, 0.87 * b + e1, 0.1 * a * a + e2;
   }
-  solve::Problem pb(V);
+  return V;
+}
+
+// The problem of noisySheet with a planar term on family 1.
+std::unique_ptr<solve::Problem> planarSheetProblem(const lattice::Lattice& L, unsigned seed) {
+  auto pb = std::make_unique<solve::Problem>(noisySheet(L, seed));
   std::vector<const lattice::Polyline*> pls;
   for (const auto& pl : L.polylines(1)) pls.push_back(&pl);
-  pb.addTerm(std::make_unique<terms::PlanarTerm>(pb, pls, terms::PlaneKind::Free, 1.0, "planar"))
+  pb->addTerm(std::make_unique<terms::PlanarTerm>(*pb, pls, terms::PlaneKind::Free, 1.0, "planar"))
       .setNormalizedWeight(1.0);
+  return pb;
+}
+}  // namespace
+
+TEST(Solve, PlanarizesNoisyPolylines) {
+  const auto L = lattice::Lattice::parallelogram(8, 8);
+  auto problem = planarSheetProblem(L, 3);
+  solve::Problem& pb = *problem;
   solve::Options opt;
   opt.functionTolerance = 1e-14;
   const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
@@ -268,4 +286,29 @@ TEST(Solve, EveryLinearSolverMatchesDenseNormalEquations) {
                                   ? "pcg-jacobi"
                                   : "pcg");
   }
+}
+
+// Early truncated steps (pcgEarlyTolerance) with the block-Jacobi preconditioner, then exact
+// ones: noisy polylines that can be planar exactly still end at energy 0 (the tail is not
+// truncated), as with the defaults.
+TEST(Solve, EarlyTruncatedStepsStillConverge) {
+  const auto L = lattice::Lattice::parallelogram(10, 10);
+  for (double early : {0.0, 0.1, 0.5}) {
+    auto problem = planarSheetProblem(L, 7);
+    solve::Problem& pb = *problem;
+    solve::Options opt;
+    opt.functionTolerance = 1e-14;
+    opt.linearSolver = solve::Options::LinearSolver::Pcg;
+    opt.pcgPreconditioner = solve::Options::Preconditioner::BlockJacobi;
+    opt.pcgEarlyTolerance = early;
+    const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
+    ASSERT_TRUE(s.usable()) << s.message;
+    EXPECT_LT(s.finalEnergy, 1e-12 * s.initialEnergy + 1e-20) << early;
+    EXPECT_EQ(s.linearSolver, "pcg-jacobi") << early;
+  }
+  solve::Options bad;
+  bad.pcgEarlyTolerance = 1.0;
+  std::string msg;
+  EXPECT_FALSE(bad.isValid(&msg));
+  EXPECT_NE(msg.find("pcg_early_tolerance"), std::string::npos);
 }
