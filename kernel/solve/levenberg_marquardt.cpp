@@ -36,21 +36,8 @@ struct TermBuffers {
 
 class NormalEquations {
  public:
-  NormalEquations(const Problem& problem, bool tangentSteps) : problem_(problem) {
+  explicit NormalEquations(const Problem& problem) : problem_(problem) {
     const int n = problem.numVariables();
-    groupOf_.assign(n, -1);
-    if (tangentSteps)
-      for (const auto& t : problem.terms()) t->unitGroups(groups_);
-    for (size_t g = 0; g < groups_.size(); ++g) {
-      const auto [first, size] = groups_[g];
-      if (size < 2 || size > 4 || first < 0 || first + size > n)
-        throw std::logic_error("unit group out of range");
-      for (int k = first; k < first + size; ++k) {
-        if (groupOf_[k] >= 0) throw std::logic_error("unit groups overlap");
-        groupOf_[k] = static_cast<int>(g);
-      }
-    }
-    frames_.assign(16 * groups_.size(), 0.0);
     // The upper triangle's pattern, column by column: every pair a <= b of a static term's
     // block, every declared pair of a dynamic term, and the diagonal. Two passes (count, then
     // fill a flat array) and a sort per column; no per-column vectors, no triplets.
@@ -105,7 +92,6 @@ class NormalEquations {
     diagPos_.resize(n);
     for (int c = 0; c < n; ++c) diagPos_[c] = find(c, c);
     buffers_.resize(problem.terms().size());
-    touches_.assign(problem.terms().size(), 0);
     for (size_t k = 0; k < problem.terms().size(); ++k) layout(k);
   }
 
@@ -126,23 +112,6 @@ class NormalEquations {
     tb.r.resize(tb.rOffset[nb]);
     tb.J.resize(tb.jOffset[nb]);
     tb.pos.resize(tb.pOffset[nb]);
-    // A unit group's variables only as the whole group, in order (see rotateToTangent).
-    bool touches = false;
-    for (int b = 0; b < nb; ++b) {
-      const int* c = t.cols(b);
-      const int m = t.numCols(b);
-      for (int p = 0; p < m; ++p) {
-        const int g = groupOf_[c[p]];
-        if (g < 0) continue;
-        const auto [first, size] = groups_[g];
-        bool whole = c[p] == first && p + size <= m;
-        for (int j = 1; whole && j < size; ++j) whole = c[p + j] == first + j;
-        if (!whole) throw std::logic_error(t.name() + ": block uses part of a unit group");
-        touches = true;
-        p += size - 1;
-      }
-    }
-    touches_[k] = touches;
     tbb::parallel_for(tbb::blocked_range<int>(0, nb, 256), [&](const tbb::blocked_range<int>& rg) {
       for (int b = rg.begin(); b < rg.end(); ++b) {
         const int* c = t.cols(b);
@@ -173,10 +142,8 @@ class NormalEquations {
     });
   }
 
-  // Evaluates all blocks at x. Returns false on a non-finite value. The Jacobian columns of
-  // unit groups are in tangent coordinates (see rotateToTangent).
+  // Evaluates all blocks at x. Returns false on a non-finite value.
   bool evaluate(const Eigen::VectorXd& x) {
-    computeFrames(x);
     bool finite = true;
     for (size_t k = 0; k < buffers_.size(); ++k) {
       const Term& t = *problem_.terms()[k];
@@ -190,7 +157,6 @@ class NormalEquations {
               t.evaluateBlock(b, x.data(), &tb.r[tb.rOffset[b]], &tb.J[tb.jOffset[b]]);
               for (int i = tb.rOffset[b]; i < tb.rOffset[b + 1]; ++i) acc &= std::isfinite(tb.r[i]);
               for (int i = tb.jOffset[b]; i < tb.jOffset[b + 1]; ++i) acc &= std::isfinite(tb.J[i]);
-              if (touches_[k]) rotateToTangent(t, b, &tb.J[tb.jOffset[b]]);
             }
             return acc;
           },
@@ -231,77 +197,10 @@ class NormalEquations {
     }
   }
 
-  // After assemble(): the radial unknown of each unit group decoupled (zero row and column
-  // from the Jacobian) gets a unit diagonal, so its step is 0.
-  void fixRadial() {
-    for (const auto& [first, size] : groups_) H_.valuePtr()[diagPos_[first + size - 1]] = 1.0;
-  }
-
-  // A step in the linear system's unknowns: radial components set to 0.
-  void dropRadial(Eigen::VectorXd& step) const {
-    for (const auto& [first, size] : groups_) step[first + size - 1] = 0.0;
-  }
-
-  // A step in the linear system's unknowns (radial components 0) to the variables' step.
-  void toVariables(Eigen::VectorXd& step) const {
-    for (size_t g = 0; g < groups_.size(); ++g) {
-      const auto [first, m] = groups_[g];
-      const double* Q = &frames_[16 * g];
-      double t[4] = {0.0, 0.0, 0.0, 0.0};
-      for (int i = 0; i < m; ++i)
-        for (int j = 0; j + 1 < m; ++j) t[i] += Q[i * m + j] * step[first + j];
-      for (int i = 0; i < m; ++i) step[first + i] = t[i];
-    }
-  }
-
   Eigen::SparseMatrix<double>& H() { return H_; }
   const std::vector<int>& diagPos() const { return diagPos_; }
 
  private:
-  // Per unit group an orthogonal m×m Q (row-major) whose last column is ± the group's current
-  // unit vector: a Householder reflection taking the last axis to it.
-  void computeFrames(const Eigen::VectorXd& x) {
-    for (size_t g = 0; g < groups_.size(); ++g) {
-      const auto [first, m] = groups_[g];
-      double* Q = &frames_[16 * g];
-      double len = 0.0;
-      for (int i = 0; i < m; ++i) len += x[first + i] * x[first + i];
-      len = std::sqrt(len);
-      double w[4] = {0.0, 0.0, 0.0, 0.0};
-      if (len > 0.0) {
-        for (int i = 0; i < m; ++i) w[i] = x[first + i] / len;
-        // w = e ± n̂ with the sign that keeps |w| >= 1.
-        w[m - 1] += w[m - 1] >= 0.0 ? 1.0 : -1.0;
-      }
-      double ww = 0.0;
-      for (int i = 0; i < m; ++i) ww += w[i] * w[i];
-      for (int i = 0; i < m; ++i)
-        for (int j = 0; j < m; ++j)
-          Q[i * m + j] = (i == j ? 1.0 : 0.0) - (ww > 0.0 ? 2.0 * w[i] * w[j] / ww : 0.0);
-    }
-  }
-
-  // Replaces the columns of each unit group in block b's Jacobian by J·Q, the tangent
-  // directions first and the radial one (zeroed) last.
-  void rotateToTangent(const Term& t, int b, double* J) const {
-    const int* c = t.cols(b);
-    const int m = t.numCols(b), rows = t.rows(b);
-    for (int p = 0; p < m; ++p) {
-      const int g = groupOf_[c[p]];
-      if (g < 0) continue;
-      const int s = groups_[g].second;
-      const double* Q = &frames_[16 * g];
-      for (int i = 0; i < rows; ++i) {
-        double* Ji = J + i * m + p;
-        double out[4] = {0.0, 0.0, 0.0, 0.0};
-        for (int j = 0; j + 1 < s; ++j)
-          for (int k = 0; k < s; ++k) out[j] += Ji[k] * Q[k * s + j];
-        for (int j = 0; j < s; ++j) Ji[j] = out[j];
-      }
-      p += s - 1;
-    }
-  }
-
   int find(int row, int col) const {
     const int* begin = H_.innerIndexPtr() + H_.outerIndexPtr()[col];
     const int* end = H_.innerIndexPtr() + H_.outerIndexPtr()[col + 1];
@@ -313,10 +212,6 @@ class NormalEquations {
   Eigen::SparseMatrix<double> H_;
   std::vector<int> diagPos_;
   std::vector<TermBuffers> buffers_;
-  std::vector<std::pair<int, int>> groups_;  // unit groups (first, size)
-  std::vector<int> groupOf_;                 // per variable: its unit group or -1
-  std::vector<double> frames_;               // 16 per group
-  std::vector<char> touches_;                // per term: some block uses a unit group
 };
 
 // Solves (H + μD)δ = -g, by one of three methods that the solve escalates through:
@@ -356,7 +251,7 @@ class StepSolver {
       if (blockOf[i] < 0) blocks_.emplace_back(i, 1);
   }
 
-  bool analyze(Summary& s) {
+  bool analyze() {
     if (method_ == Method::Jacobi) return analyzeJacobi();
     if (method_ == Method::Decoupled) return analyzeDecoupled();
     return direct_.analyze(H_);
@@ -469,19 +364,6 @@ class StepSolver {
             const int m = blocks_[k].second;
             const int* pos = &blockPos_[blockStart_[k]];
             double* inv = &inverse_[blockStart_[k]];
-            if (m == 3) {
-              Eigen::Matrix3d A;
-              for (int i = 0; i < 3; ++i)
-                for (int j = i; j < 3; ++j)
-                  A(i, j) = A(j, i) = pos[i * 3 + j] >= 0 ? h[pos[i * 3 + j]] : 0.0;
-              Eigen::LLT<Eigen::Matrix3d> llt(A);
-              Eigen::Map<Eigen::Matrix3d> out(inv);
-              if (llt.info() == Eigen::Success)
-                out = llt.solve(Eigen::Matrix3d::Identity());
-              else
-                ok &= diagonalInverse(A, out);
-              continue;
-            }
             B.resize(m, m);
             for (int i = 0; i < m; ++i)
               for (int j = i; j < m; ++j)
@@ -656,7 +538,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
 
   updateTerms(x);
   lap(s.timeUpdate);
-  NormalEquations ne(problem, options.tangentSteps);
+  NormalEquations ne(problem);
   s.nonZeros = ne.H().nonZeros();
   const bool hasAux = problem.numVariables() > 3 * problem.numVertices();
   const bool pcg = options.linearSolver == Options::LinearSolver::Pcg ||
@@ -668,7 +550,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   StepSolver stepSolver(ne.H(), 3 * problem.numVertices(), problem.auxBlocks(), method,
                         options.pcgTolerance, options.pcgMaxIterations,
                         options.pcgJacobiMaxIterations);
-  if (!stepSolver.analyze(s)) {
+  if (!stepSolver.analyze()) {
     s.message = "CHOLMOD analysis failed";
     return s;
   }
@@ -711,7 +593,6 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       }
       lap(s.timeEvaluate);
       ne.assemble(g);
-      ne.fixRadial();
       hValues = Eigen::Map<const Eigen::VectorXd>(ne.H().valuePtr(), ne.H().nonZeros());
       lap(s.timeAssemble);
       needEvaluate = false;
@@ -747,13 +628,11 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       continue;
     }
     // Predicted decrease of the Gauss-Newton model, -(2gᵀδ + δᵀHδ) with H without μD (the
-    // step may be inexact, so δᵀHδ is computed, not inferred), in the system's unknowns.
-    ne.dropRadial(delta);
+    // step may be inexact, so δᵀHδ is computed, not inferred).
     std::copy(hValues.data(), hValues.data() + hValues.size(), h);
     const double predicted =
         -(2.0 * g.dot(delta) + delta.dot(ne.H().selfadjointView<Eigen::Upper>() * delta));
     const double stepNorm = delta.norm();
-    ne.toVariables(delta);
     xNew = x + delta;
     for (const auto& t : problem.terms()) t->project(xNew.data());
     std::vector<double> eNew = problem.termEnergies(xNew);

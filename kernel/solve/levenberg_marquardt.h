@@ -62,12 +62,6 @@ struct Options {
   // PCG iterations before falling back, VertexDecoupled and BlockJacobi. Defaults 300, 1000.
   int pcgMaxIterations = 300;
   int pcgJacobiMaxIterations = 1000;
-  // Steps unit-norm auxiliary variables (Term::unitGroups: plane normals) in their tangent
-  // space, the projective retraction of a manifold parametrization; false: in all their
-  // coordinates, the norm held by the terms' normalization residuals and project(). Default
-  // false (measured on the planar dome web, 5k and 20k vertices: the same iterations to
-  // planarity 1e-5 either way).
-  bool tangentSteps = false;
   // Called after each iteration (progress, cancellation: return false to stop).
   std::function<bool(const struct IterationInfo&)> callback;
 

@@ -23,12 +23,6 @@ class Term {
   virtual void update(const double* x) {}
   // After a step: maps auxiliary variables back onto their manifold (unit normals).
   virtual void project(double* x) const {}
-  // Groups of consecutive variables (first, size) that project() keeps at unit norm, such as a
-  // plane's normal. The solver steps them in their tangent space (the component along the
-  // current unit vector is not a variable of the linear system; project() then retracts), as a
-  // manifold parametrization does. Every block using a group's variable uses the whole group,
-  // in order, as consecutive columns.
-  virtual void unitGroups(std::vector<std::pair<int, int>>& groups) const {}
   // Blocks whose columns change in update() must declare every column pair they may couple.
   virtual bool dynamic() const { return false; }
   virtual void potentialPairs(std::vector<std::pair<int, int>>& pairs) const {}

@@ -103,12 +103,6 @@ void PlanarTerm::project(double* x) const {
   }
 }
 
-void PlanarTerm::unitGroups(std::vector<std::pair<int, int>>& groups) const {
-  if (kind_ == PlaneKind::Horizontal) return;
-  const int m = kind_ == PlaneKind::Free ? 3 : 2;
-  for (int first : planeVar_) groups.emplace_back(first, m);
-}
-
 lattice::Plane PlanarTerm::plane(int k, const double* x) const {
   const int f = planeVar_[k];
   lattice::Plane p;

@@ -25,7 +25,6 @@ class PlanarTerm : public solve::Term {
   std::string name() const override { return name_; }
   void evaluateBlock(int b, const double* x, double* r, double* J) const override;
   void project(double* x) const override;
-  void unitGroups(std::vector<std::pair<int, int>>& groups) const override;
   // The (vertex, polyline) pairs; normalization blocks are not summands of w.
   int summands() const override { return numVertexBlocks_; }
   // Fitted plane of polyline k at x.

@@ -50,6 +50,18 @@ class NanTerm : public solve::Term {
   }
 };
 
+// The second differences x_s - 2x_{s+1} + x_{s+2} of a polyline through vertices 0..n-1, per
+// coordinate, as dense rows over `columns` variables (the fairing term's residuals, written
+// out).
+Eigen::MatrixXd secondDifferences(int n, int columns) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * (n - 2), columns);
+  int row = 0;
+  for (int s = 0; s + 2 < n; ++s)
+    for (int c = 0; c < 3; ++c, ++row)
+      A(row, 3 * s + c) = 1, A(row, 3 * (s + 1) + c) = -2, A(row, 3 * (s + 2) + c) = 1;
+  return A;
+}
+
 }  // namespace
 
 TEST(Solve, QuadraticMatchesDenseNormalEquations) {
@@ -66,11 +78,8 @@ TEST(Solve, QuadraticMatchesDenseNormalEquations) {
   for (int k = 0; k < 36; k += 5) vars.push_back(k), targets.push_back(u(rng));
   pb.addTerm(std::make_unique<AnchorTerm>(vars, targets)).setWeight(0.7);
   // Dense reference: minimize 3‖Ax‖² + 0.7‖Bx - t‖².
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(30, 36), B = Eigen::MatrixXd::Zero(8, 36);
-  int row = 0;
-  for (int s = 0; s + 2 < 12; ++s)
-    for (int c = 0; c < 3; ++c, ++row)
-      A(row, 3 * s + c) = 1, A(row, 3 * (s + 1) + c) = -2, A(row, 3 * (s + 2) + c) = 1;
+  const Eigen::MatrixXd A = secondDifferences(12, 36);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(8, 36);
   Eigen::VectorXd t(8);
   for (int k = 0; k < 8; ++k) B(k, vars[k]) = 1, t[k] = targets[k];
   const Eigen::MatrixXd H = 3 * A.transpose() * A + 0.7 * B.transpose() * B;
@@ -167,12 +176,10 @@ TEST(Solve, PlanarizesNoisyPolylines) {
 }
 
 // Points exactly in the plane z = 0 (fixed by anchors) and a plane variable started at the
-// normal n = (sin θ, 0, cos θ): linearized in the tangent space of n, the residuals vᵀn - u are
-// met exactly by the step t = -tan θ along (cos θ, 0, -sin θ), and the projective retraction
-// (n + Bt)/|n + Bt| is (0, 0, 1). So one tangent Gauss-Newton step (μ negligible) lands on the
-// plane, whatever θ: a check of the tangent frames and of the step's way back to the
-// variables.
-TEST(Solve, TangentStepOfAPlaneNormalIsExactForPlanarPoints) {
+// normal n = (sin θ, 0, cos θ), u = 0: the linearized residuals vᵀn - u (with the normal's
+// unit-length residual) are met by a step that, after project()'s normalization, gives the
+// normal (0, 0, ±1) whatever θ. So one Gauss-Newton step (μ negligible) lands on the plane.
+TEST(Solve, OneStepOfAPlaneNormalIsExactForPlanarPoints) {
   const auto L = lattice::Lattice::parallelogram(1, 9);
   Eigen::MatrixX3d V(9, 3);
   for (int v = 0; v < 9; ++v) V.row(v) << (v % 3) - 1.0, (v / 3) - 1.0, 0.0;
@@ -196,7 +203,6 @@ TEST(Solve, TangentStepOfAPlaneNormalIsExactForPlanarPoints) {
     solve::Options opt;
     opt.maxIterations = 1;
     opt.initialLambda = 1e-14;
-    opt.tangentSteps = true;
     opt.linearSolver = solve::Options::LinearSolver::Direct;
     const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
     ASSERT_TRUE(s.usable()) << s.message;
@@ -259,12 +265,8 @@ TEST(Solve, EveryLinearSolverMatchesDenseNormalEquations) {
     const int n = pb.numVariables();
     ASSERT_EQ(n, 41);
     // Dense reference: 3‖Ax‖² + 2‖Cx‖² + 0.7‖Bx - t‖².
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(30, n), C = Eigen::MatrixXd::Zero(5, n),
-                    B = Eigen::MatrixXd::Zero(8, n);
-    int row = 0;
-    for (int s = 0; s + 2 < 12; ++s)
-      for (int c = 0; c < 3; ++c, ++row)
-        A(row, 3 * s + c) = 1, A(row, 3 * (s + 1) + c) = -2, A(row, 3 * (s + 2) + c) = 1;
+    const Eigen::MatrixXd A = secondDifferences(12, n);
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(5, n), B = Eigen::MatrixXd::Zero(8, n);
     for (int k = 0; k < 5; ++k) C(k, links[k].first) = 1, C(k, links[k].second) = -1;
     Eigen::VectorXd t(8);
     for (int k = 0; k < 8; ++k) B(k, vars[k]) = 1, t[k] = targets[k];
