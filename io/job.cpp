@@ -445,7 +445,7 @@ void readSolver(const JsonNode& root, JobSpec& job) {
   if (!sol) return;
   sol->requireObject({"max_iterations", "time_limit_s", "function_tolerance", "gradient_tolerance",
                       "step_tolerance", "initial_lambda", "targets", "linear_solver",
-                      "pcg_tolerance", "pcg_early_tolerance", "pcg_preconditioner", "levels",
+                      "pcg_tolerance", "pcg_model_tolerance", "pcg_preconditioner", "levels",
                       "coarse_iterations", "stop"});
   SolverSpec& s = job.solver;
   if (const auto v = sol->find("max_iterations")) s.maxIterations = v->toInt(1, 100'000'000);
@@ -460,9 +460,9 @@ void readSolver(const JsonNode& root, JobSpec& job) {
     s.stopWhenFiguresStall = v->toChoice({"figures", "energy"}) == "figures";
   if (const auto v = sol->find("linear_solver"))
     s.linearSolver = v->toChoice({"auto", "direct", "pcg"});
-  if (const auto v = sol->find("pcg_early_tolerance")) {
-    s.pcgEarlyTolerance = v->toFinite();
-    if (!(s.pcgEarlyTolerance >= 0.0 && s.pcgEarlyTolerance < 1.0))
+  if (const auto v = sol->find("pcg_model_tolerance")) {
+    s.pcgModelTolerance = v->toFinite();
+    if (!(s.pcgModelTolerance >= 0.0 && s.pcgModelTolerance < 1.0))
       v->fail("a number in [0, 1)", describeJson(v->json()));
   }
   if (const auto v = sol->find("pcg_preconditioner"))

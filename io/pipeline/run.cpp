@@ -719,7 +719,7 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   opt.stepTolerance = job.solver.stepTolerance;
   opt.initialLambda = job.solver.initialLambda;
   opt.pcgTolerance = job.solver.pcgTolerance;
-  opt.pcgEarlyTolerance = job.solver.pcgEarlyTolerance;
+  opt.pcgModelTolerance = job.solver.pcgModelTolerance;
   opt.pcgPreconditioner = job.solver.pcgPreconditioner == "block-jacobi"
                               ? solve::Options::Preconditioner::BlockJacobi
                               : solve::Options::Preconditioner::VertexDecoupled;

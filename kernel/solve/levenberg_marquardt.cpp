@@ -232,11 +232,12 @@ class StepSolver {
 
   StepSolver(const Eigen::SparseMatrix<double>& H, int numVertexVars,
              const std::vector<std::pair<int, int>>& auxBlocks, Method method, double tolerance,
-             int maxIterations, int jacobiMaxIterations)
+             double modelTolerance, int maxIterations, int jacobiMaxIterations)
       : H_(H),
         nv_(numVertexVars),
         method_(method),
         tolerance_(tolerance),
+        modelTolerance_(modelTolerance),
         maxIterations_(maxIterations),
         jacobiMaxIterations_(jacobiMaxIterations) {
     // Jacobi blocks: vertices, the auxiliary blocks, and 1×1 for any other variable.
@@ -302,7 +303,6 @@ class StepSolver {
     return x.size() == b.size() && x.allFinite();
   }
 
-  void setTolerance(double t) { tolerance_ = t; }
   const char* methodName() const {
     return method_ == Method::Jacobi      ? "pcg-jacobi"
            : method_ == Method::Decoupled ? "pcg"
@@ -429,6 +429,7 @@ class StepSolver {
     Eigen::VectorXd p = z, Ap(b.size());
     double rz = r.dot(z);
     const int cap = method_ == Method::Jacobi ? jacobiMaxIterations_ : maxIterations_;
+    double q0 = 0.0;  // the quadratic model ½xᵀAx - bᵀx at the previous iterate
     for (int it = 1; it <= cap; ++it) {
       Ap.noalias() = A.selfadjointView<Eigen::Upper>() * p;
       const double pAp = p.dot(Ap);
@@ -438,6 +439,15 @@ class StepSolver {
       r -= alpha * Ap;
       ++s.pcgIterations;
       if (r.norm() <= tolerance_ * bnorm) return x.allFinite();
+      // Nash and Sofer's truncated-Newton test (Ceres' LM uses it with η = 0.1): stop when
+      // this iteration's decrease of the model is below η times the mean decrease so far,
+      // it·(q_it - q_it-1)/q_it < η. A test on the model, so it means the same under any
+      // preconditioner, unlike a residual tolerance. q = -½xᵀ(r + b) holds for any x.
+      if (modelTolerance_ > 0.0) {
+        const double q1 = -0.5 * x.dot(r + b);
+        if (q1 < 0.0 && it * (q1 - q0) / q1 < modelTolerance_) return x.allFinite();
+        q0 = q1;
+      }
       if (!precondition(r, z)) return false;
       const double rzNew = r.dot(z);
       p = z + (rzNew / rz) * p;
@@ -449,7 +459,7 @@ class StepSolver {
   const Eigen::SparseMatrix<double>& H_;
   int nv_;
   Method method_;
-  double tolerance_;
+  double tolerance_, modelTolerance_;
   int maxIterations_, jacobiMaxIterations_;
   SparseCholesky direct_{true}, precond_{false};
   Eigen::SparseMatrix<double> P_;
@@ -501,8 +511,8 @@ bool Options::isValid(std::string* message) const {
   if (maxStalled < 1) return fail("max_stalled: expected >= 1");
   if (!(pcgTolerance > 0.0 && pcgTolerance < 1.0)) return fail("pcg_tolerance: expected in (0, 1)");
   if (pcgMaxIterations < 1) return fail("pcg_max_iterations: expected >= 1");
-  if (!(pcgEarlyTolerance >= 0.0 && pcgEarlyTolerance < 1.0))
-    return fail("pcg_early_tolerance: expected in [0, 1)");
+  if (!(pcgModelTolerance >= 0.0 && pcgModelTolerance < 1.0))
+    return fail("pcg_model_tolerance: expected in [0, 1)");
   if (pcgJacobiMaxIterations < 1) return fail("pcg_jacobi_max_iterations: expected >= 1");
   return true;
 }
@@ -548,7 +558,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
                           ? StepSolver::Method::Jacobi
                           : StepSolver::Method::Decoupled;
   StepSolver stepSolver(ne.H(), 3 * problem.numVertices(), problem.auxBlocks(), method,
-                        options.pcgTolerance, options.pcgMaxIterations,
+                        options.pcgTolerance, options.pcgModelTolerance, options.pcgMaxIterations,
                         options.pcgJacobiMaxIterations);
   if (!stepSolver.analyze()) {
     s.message = "CHOLMOD analysis failed";
@@ -574,7 +584,6 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   Eigen::VectorXd g, delta, xNew;
   Eigen::VectorXd hValues;
   double mu = -1.0, nu = 2.0;
-  bool early = options.pcgEarlyTolerance > 0.0;  // see Options::pcgEarlyTolerance
   int rejected = 0;
   bool needEvaluate = true;
   s.termination = Termination::MaxIterations;
@@ -612,7 +621,6 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
     const double floor = std::max(1e-12 * dmax, std::numeric_limits<double>::min());
     for (int p : ne.diagPos()) h[p] += mu * std::max(hValues[p], floor);
     ++s.iterations;
-    stepSolver.setTolerance(early ? options.pcgEarlyTolerance : options.pcgTolerance);
     const bool ok = stepSolver.solve(ne.H(), -g, delta, s);
     tick = Clock::now();  // the step solver timed its own phases
     IterationInfo info;
@@ -654,7 +662,6 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       const double before = energy;
       energy = total(energies);
       lap(s.timeEvaluate);
-      if (energy >= before) early = false;
       // With closest-point terms the energy after update() may rise; keep the best iterate
       // and stop once it has not improved for a few accepted steps.
       bool stop = false;
@@ -693,7 +700,6 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
         break;
       }
     } else {
-      early = false;  // a rejected truncated step: exact steps from here on
       mu *= nu;
       nu *= 2.0;
       info.x = x.data();

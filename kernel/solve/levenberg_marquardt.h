@@ -39,26 +39,25 @@ struct Options {
   // couplings (falls back to Direct when PCG does not converge within pcgMaxIterations); its
   // factor grows with the square of the number of polylines. BlockJacobi: the diagonal blocks
   // of JᵀJ + μD (a vertex, a plane), O(#V); when PCG does not converge within
-  // pcgJacobiMaxIterations the solve moves on to VertexDecoupled. Measured on the planar dome
-  // web from the closest start, single level: with pcgTolerance 0.1 it reaches planarity 1e-5
-  // in 12 iterations and 1.3 s of solve at 20k vertices (VertexDecoupled at 1e-3: 53
-  // iterations, 32 s); not the default because 0.1 stalls other jobs (a 900-vertex planar
-  // wave web stops at planarity 1.8e-4 after 6 iterations). Default VertexDecoupled.
+  // pcgJacobiMaxIterations the solve moves on to VertexDecoupled. Cheap per step, but at a
+  // given pcgTolerance its steps are far less exact; it pays with pcgModelTolerance. Default
+  // VertexDecoupled.
   enum class Preconditioner { VertexDecoupled, BlockJacobi };
   Preconditioner pcgPreconditioner = Preconditioner::VertexDecoupled;
   // PCG stops at |residual| <= pcgTolerance·|rhs| (an inexact Gauss-Newton step; the energy
   // model's decrease is computed from the step taken). Default 1e-3.
   double pcgTolerance = 1e-3;
-  // When > 0: the PCG tolerance from the start for as long as every step is accepted and
-  // lowers the energy also after the terms' update() (closest points recomputed);
-  // pcgTolerance from the first step that does not. Truncated conjugate gradients regularize
-  // the step themselves (as in a Steihaug trust region) where every vertex is held by a
-  // reference: the planar dome web (20k vertices, closest start, one level, block Jacobi)
-  // reaches planarity 1e-5 in 12 iterations at 0.1, all accepted, and in 53 at 1e-3. Where
-  // truncated steps stop paying (rejected, or sliding vertices along a coarse reference's
-  // tangent planes faster than the closest points follow) the solve goes on with exact steps.
-  // Default 0 (off).
-  double pcgEarlyTolerance = 0.0;
+  // When > 0: PCG also stops by Nash and Sofer's truncated-Newton test at this η, when an
+  // iteration lowers the quadratic model by less than η times the mean decrease so far (Ceres'
+  // LM uses it with η = 0.1). A test on the model, so it means the same under any
+  // preconditioner, unlike the residual tolerance; truncated steps regularize the step
+  // themselves, as in a Steihaug trust region. With BlockJacobi and 0.01, the planar dome web
+  // (closest start, one level) reaches planarity 1e-5 in 12 iterations and 1.1 s of solve at
+  // 20k vertices (the defaults: 53 iterations, 32 s), and 100 iterations take 6.9 s (Ceres
+  // with CGNR + Jacobi: 38 s). Not the default: untuned 4k-vertex planar webs of the test
+  // suite (tests/apps/minimal: the steep bump, the sail vault) and the three-guide evolution
+  // end worse. Default 0 (off).
+  double pcgModelTolerance = 0.0;
   // PCG iterations before falling back, VertexDecoupled and BlockJacobi. Defaults 300, 1000.
   int pcgMaxIterations = 300;
   int pcgJacobiMaxIterations = 1000;

@@ -290,27 +290,89 @@ TEST(Solve, EveryLinearSolverMatchesDenseNormalEquations) {
   }
 }
 
-// Early truncated steps (pcgEarlyTolerance) with the block-Jacobi preconditioner, then exact
-// ones: noisy polylines that can be planar exactly still end at energy 0 (the tail is not
-// truncated), as with the defaults.
-TEST(Solve, EarlyTruncatedStepsStillConverge) {
+// Truncated steps (pcgModelTolerance) with the block-Jacobi preconditioner: noisy polylines
+// that can be planar exactly still end at energy 0, as with exact steps (truncated Newton
+// converges, only less fast per iteration).
+TEST(Solve, TruncatedStepsStillConverge) {
   const auto L = lattice::Lattice::parallelogram(10, 10);
-  for (double early : {0.0, 0.1, 0.5}) {
+  for (double eta : {0.0, 0.1, 0.5}) {
     auto problem = planarSheetProblem(L, 7);
     solve::Problem& pb = *problem;
     solve::Options opt;
     opt.functionTolerance = 1e-14;
+    opt.maxIterations = 200;
     opt.linearSolver = solve::Options::LinearSolver::Pcg;
     opt.pcgPreconditioner = solve::Options::Preconditioner::BlockJacobi;
-    opt.pcgEarlyTolerance = early;
+    opt.pcgModelTolerance = eta;
     const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
     ASSERT_TRUE(s.usable()) << s.message;
-    EXPECT_LT(s.finalEnergy, 1e-12 * s.initialEnergy + 1e-20) << early;
-    EXPECT_EQ(s.linearSolver, "pcg-jacobi") << early;
+    EXPECT_LT(s.finalEnergy, 1e-12 * s.initialEnergy + 1e-20) << eta;
+    EXPECT_EQ(s.linearSolver, "pcg-jacobi") << eta;
   }
   solve::Options bad;
-  bad.pcgEarlyTolerance = 1.0;
+  bad.pcgModelTolerance = 1.0;
   std::string msg;
   EXPECT_FALSE(bad.isValid(&msg));
-  EXPECT_NE(msg.find("pcg_early_tolerance"), std::string::npos);
+  EXPECT_NE(msg.find("pcg_model_tolerance"), std::string::npos);
+}
+
+// One Gauss-Newton step (μ negligible) on a linear least-squares problem: the energy after it is
+// E0 + 2q(δ) for the quadratic model q. Conjugate gradients lower q at every iteration, and the
+// truncation test (an iteration's decrease below η times the mean decrease) first holds no
+// later for a larger η: so fewer PCG iterations and a higher energy for a larger η, every one
+// below E0, and η = 0 (residual tolerance 1e-12) lands on the dense normal equations' minimum.
+TEST(Solve, TruncatedStepsFollowTheModelTest) {
+  const int nv = 40;
+  const auto L = lattice::Lattice::parallelogram(1, nv);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixX3d V(nv, 3);
+  for (int v = 0; v < nv; ++v) {
+    const double a = u(rng);
+    const double b = u(rng);
+    const double c = u(rng);
+    V.row(v) << a, b, c;
+  }
+  std::vector<int> vars;
+  std::vector<double> targets;
+  for (int k = 0; k < 3 * nv; k += 13) {
+    vars.push_back(k);
+    targets.push_back(u(rng));
+  }
+  const int n = 3 * nv;
+  const Eigen::MatrixXd A = secondDifferences(nv, n);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<int>(vars.size()), n);
+  Eigen::VectorXd t(vars.size());
+  for (size_t k = 0; k < vars.size(); ++k) B(k, vars[k]) = 1, t[k] = targets[k];
+  const Eigen::MatrixXd H = 3 * A.transpose() * A + 0.7 * B.transpose() * B;
+  const Eigen::VectorXd xs = H.completeOrthogonalDecomposition().solve(0.7 * B.transpose() * t);
+  const double eMin = 3 * (A * xs).squaredNorm() + 0.7 * (B * xs - t).squaredNorm();
+  int lastIterations = 1 << 30, exactIterations = 0;
+  double lastEnergy = -1.0;
+  for (double eta : {0.0, 0.01, 0.1, 0.5}) {
+    solve::Problem pb(V);
+    std::vector<const lattice::Polyline*> pls = {&L.polylines(1)[0]};
+    pb.addTerm(std::make_unique<terms::FairingTerm>(pls, 2, "fair")).setWeight(3.0);
+    pb.addTerm(std::make_unique<AnchorTerm>(vars, targets)).setWeight(0.7);
+    solve::Options opt;
+    opt.maxIterations = 1;
+    opt.initialLambda = 1e-14;
+    opt.linearSolver = solve::Options::LinearSolver::Pcg;
+    opt.pcgPreconditioner = solve::Options::Preconditioner::BlockJacobi;
+    opt.pcgTolerance = 1e-12;
+    opt.pcgModelTolerance = eta;
+    const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
+    ASSERT_TRUE(s.usable()) << s.message;
+    ASSERT_EQ(s.acceptedSteps, 1) << eta;
+    EXPECT_LT(s.finalEnergy, s.initialEnergy) << eta;
+    EXPECT_LE(s.pcgIterations, lastIterations) << eta;
+    EXPECT_GE(s.finalEnergy, lastEnergy - 1e-12 * s.initialEnergy) << eta;
+    if (eta == 0.0) {
+      EXPECT_NEAR(s.finalEnergy, eMin, 1e-9 * std::max(1.0, eMin));
+      exactIterations = static_cast<int>(s.pcgIterations);
+    }
+    if (eta == 0.5) EXPECT_LT(s.pcgIterations, exactIterations / 2) << "η 0.5 truncates";
+    lastIterations = s.pcgIterations;
+    lastEnergy = s.finalEnergy;
+  }
 }
