@@ -52,9 +52,9 @@ struct Options {
   // LM uses it with η = 0.1). A test on the model, so it means the same under any
   // preconditioner, unlike the residual tolerance; truncated steps regularize the step
   // themselves, as in a Steihaug trust region. With BlockJacobi and 0.01, the planar dome web
-  // (closest start, one level) reaches planarity 1e-5 in 12 iterations and 1.1 s of solve at
-  // 20k vertices (the defaults: 53 iterations, 32 s), and 100 iterations take 6.9 s (Ceres
-  // with CGNR + Jacobi: 38 s). Not the default: untuned 4k-vertex planar webs of the test
+  // (closest start, one level) reaches planarity 1e-5 in 12 iterations and 0.7 s of solve at
+  // 20k vertices (the defaults: 53 iterations, 30 s), and 100 iterations take 6.2 s (Ceres
+  // with CGNR + Jacobi: 37.5 s). Not the default: untuned 4k-vertex planar webs of the test
   // suite (tests/apps/minimal: the steep bump, the sail vault) and the three-guide evolution
   // end worse. Default 0 (off).
   double pcgModelTolerance = 0.0;
