@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Benchmark of the solver paths (issues 15 and 18) on a planar web from a non-trivial start: the
-# dome z = 0.9 - 0.25x^2 - 0.18y^2 + 0.05xy over [-1.3, 1.3] x [-1, 1] (a 121 x 93 grid mesh,
-# the case of the Ceres comparison in ../shared/peer/ceres_planar, whose results_2cores.md holds
-# the Ceres times), a footprint lattice of N vertices, init `closest`, three planar families
-# (w = 9), fairing III (0.01), proximity (1). Per N and solver path, BENCH_REPS runs (default 3)
-# of `hexweb run`, medians of wall and solve time:
-#   target   stop at planarity <= 1e-5 (relative), one level and the default levels
+# dome z = 0.9 - 0.25x^2 - 0.18y^2 + 0.05xy over [-1.3, 1.3] x [-1, 1] (a 121 x 93 grid mesh;
+# the case on which a Ceres build of the same functional was measured, issue 18), a footprint
+# lattice of N vertices, init `closest`, three planar families (w = 9), fairing III (0.01),
+# proximity (1). Per N and solver path, BENCH_REPS runs (default 3) of `hexweb run`, medians of
+# wall and solve time (the other columns: the last run):
+#   target   stop at planarity <= 1e-5 (relative), one level and the default levels (with
+#            levels, iterations and solve time are the finest level's; wall covers all)
 #   100 it   at most 100 iterations, one level, to convergence (`stop: energy`)
 # Paths: `default` (the job's defaults) and `truncated` (block-jacobi, pcg_model_tolerance 0.01).
 #   bench_solver_paths.sh HEXWEB            BENCH_SIZES="5000 20000" (add 80000: ~10 min more)
@@ -46,7 +47,7 @@ JOB
 }
 declare -A path=([default]="" [truncated]=', "pcg_preconditioner": "block-jacobi", "pcg_model_tolerance": 0.01')
 echo "machine: $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), load $(cut -d' ' -f1 /proc/loadavg); medians of $reps"
-printf '%6s %-10s %-14s %9s %9s %6s %10s %10s %10s  %s\n' '#V' path run 'wall [s]' 'solve [s]' iters planarity 'fair III' 'm_prox' 'termination'
+printf '%6s %-10s %-14s %9s %9s %6s %10s %10s %10s  %s\n' '#V' path run 'wall [s]' 'solve [s]' iters planarity 'fair III' 'm_prox' 'message'
 for n in $sizes; do
   for p in default truncated; do
     for run in target-1level target-levels 100it-1level; do

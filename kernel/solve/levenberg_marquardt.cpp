@@ -359,7 +359,10 @@ class StepSolver {
     return tbb::parallel_reduce(
         tbb::blocked_range<int>(0, static_cast<int>(blocks_.size()), 1024), true,
         [&](const tbb::blocked_range<int>& rg, bool ok) {
+          // One matrix and one factorization per range, reused: no allocation per block of
+          // the same size as the previous one.
           Eigen::MatrixXd B;
+          Eigen::LLT<Eigen::MatrixXd> llt;
           for (int k = rg.begin(); k < rg.end(); ++k) {
             const int m = blocks_[k].second;
             const int* pos = &blockPos_[blockStart_[k]];
@@ -368,12 +371,14 @@ class StepSolver {
             for (int i = 0; i < m; ++i)
               for (int j = i; j < m; ++j)
                 B(i, j) = B(j, i) = pos[i * m + j] >= 0 ? h[pos[i * m + j]] : 0.0;
-            Eigen::LLT<Eigen::MatrixXd> llt(B);
+            llt.compute(B);
             Eigen::Map<Eigen::MatrixXd> out(inv, m, m);
-            if (llt.info() == Eigen::Success)
-              out = llt.solve(Eigen::MatrixXd::Identity(m, m));
-            else
+            if (llt.info() == Eigen::Success) {
+              out.setIdentity();
+              llt.solveInPlace(out);
+            } else {
               ok &= diagonalInverse(B, out);
+            }
           }
           return ok;
         },

@@ -146,6 +146,34 @@ TEST(Cli, HelpForEveryCommand) {
   EXPECT_EQ(runHexweb("").code, 2);
 }
 
+// The job's solver.pcg_preconditioner and solver.pcg_model_tolerance reach the solver: one
+// iteration of the wave web with block Jacobi, exact (η = 0) and truncated (η = 0.5). CG's
+// model test at 0.5 stops no later than the residual tolerance alone, and far earlier on the
+// first step of a non-trivial start; quality.json names the preconditioner that ran.
+TEST(Cli, PcgModelToleranceTruncatesTheStep) {
+  TempDir d;
+  writeWaveObj(d / "wave.obj");
+  long iterations[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    json job = json::parse(planarJob("wave.obj", 900));
+    job["solver"] = {{"max_iterations", 1},
+                     {"levels", 1},
+                     {"pcg_preconditioner", "block-jacobi"},
+                     {"pcg_model_tolerance", k == 0 ? 0.0 : 0.5}};
+    write(d / "job.json", job.dump());
+    const fs::path out = d / ("out" + std::to_string(k));
+    const Result r =
+        runHexweb("run " + (d / "job.json").string() + " -o " + out.string() + " --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json q = readJson(out / "quality.json");
+    EXPECT_EQ(q["solver"]["linear_solver"], "pcg-jacobi");
+    EXPECT_EQ(q["solver"]["iterations"], 1);
+    iterations[k] = q["solver"]["pcg_iterations"].get<long>();
+  }
+  EXPECT_GE(iterations[1], 2);  // the test cannot stop at the first CG iteration
+  EXPECT_LT(2 * iterations[1], iterations[0]) << iterations[0] << " " << iterations[1];
+}
+
 TEST(Cli, RunSmallJobWritesOutputsAndFiguresAgree) {
   TempDir d;
   writeWaveObj(d / "wave.obj");

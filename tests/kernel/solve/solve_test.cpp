@@ -347,7 +347,7 @@ TEST(Solve, TruncatedStepsFollowTheModelTest) {
   const Eigen::MatrixXd H = 3 * A.transpose() * A + 0.7 * B.transpose() * B;
   const Eigen::VectorXd xs = H.completeOrthogonalDecomposition().solve(0.7 * B.transpose() * t);
   const double eMin = 3 * (A * xs).squaredNorm() + 0.7 * (B * xs - t).squaredNorm();
-  int lastIterations = 1 << 30, exactIterations = 0;
+  int lastIterations = 1 << 30, exactIterations = 0, strictIterations = 0;
   double lastEnergy = -1.0;
   for (double eta : {0.0, 0.01, 0.1, 0.5}) {
     solve::Problem pb(V);
@@ -372,6 +372,12 @@ TEST(Solve, TruncatedStepsFollowTheModelTest) {
       exactIterations = static_cast<int>(s.pcgIterations);
     }
     if (eta == 0.5) EXPECT_LT(s.pcgIterations, exactIterations / 2) << "η 0.5 truncates";
+    // The test compares with the mean decrease so far, which is the first decrease at the
+    // first iteration (ratio 1 > η): never a one-iteration step, and η = 0.01 is stricter.
+    EXPECT_GE(s.pcgIterations, 2) << eta;
+    if (eta == 0.01) strictIterations = static_cast<int>(s.pcgIterations);
+    if (eta == 0.5) EXPECT_LT(s.pcgIterations, strictIterations) << "η 0.5 against 0.01";
+    EXPECT_EQ(s.linearSolver, "pcg-jacobi") << eta;
     lastIterations = s.pcgIterations;
     lastEnergy = s.finalEnergy;
   }
