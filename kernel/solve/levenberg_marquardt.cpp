@@ -217,15 +217,16 @@ class NormalEquations {
 // Solves (H + μD)δ = -g, by one of three methods that the solve escalates through:
 //  - Jacobi: conjugate gradients preconditioned by the block diagonal of H + μD (a vertex's
 //    3×3 block, an auxiliary block such as a plane's (n, u) whole): O(#V) to set up, so an
-//    iteration costs little more than the matrix-vector products. The default with auxiliary
-//    variables.
+//    iteration costs little more than the matrix-vector products; its steps at a residual
+//    tolerance are far less exact (Options::pcgPreconditioner: opt-in).
 //  - Decoupled: conjugate gradients preconditioned by a CHOLMOD factorization of H + μD without
 //    the couplings between different vertices (fairing, geodesic). The auxiliary variables
 //    (planes, circles) couple whole polylines: this keeps every vertex-auxiliary coupling
 //    exact, and its factor grows with the number of polylines squared.
 //  - Direct: CHOLMOD on the whole matrix.
-// When conjugate gradients do not reach the tolerance within the iteration cap, the solve
-// moves to the next method for this and every later iteration.
+// Conjugate gradients stop at the residual tolerance or, with a model tolerance, by the
+// quadratic-model test. When they reach neither within the iteration cap, the solve moves to
+// the next method for this and every later iteration.
 class StepSolver {
  public:
   enum class Method { Jacobi, Decoupled, Direct };

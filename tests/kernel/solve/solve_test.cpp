@@ -62,37 +62,69 @@ Eigen::MatrixXd secondDifferences(int n, int columns) {
   return A;
 }
 
+// n vertices with coordinates uniform in [-1, 1].
+Eigen::MatrixX3d randomVertices(int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixX3d V(n, 3);
+  for (int v = 0; v < n; ++v) {
+    const double a = u(rng);
+    const double b = u(rng);
+    const double c = u(rng);
+    V.row(v) << a, b, c;
+  }
+  return V;
+}
+
+// A polyline through n random vertices with fairing II (weight 3) and anchors (weight 0.7) on
+// every `stride`-th coordinate at random targets: a linear least-squares problem. Its minimum
+// energy, the oracle, comes from the dense normal equations (3AᵀA + 0.7BᵀB)x = 0.7Bᵀt.
+struct AnchoredChain {
+  lattice::Lattice L;
+  Eigen::MatrixX3d V;
+  std::vector<int> vars;
+  std::vector<double> targets;
+  double minEnergy = 0.0;
+
+  // The fairing and anchor terms on pb, a problem of V.
+  void addTerms(solve::Problem& pb) const {
+    std::vector<const lattice::Polyline*> pls = {&L.polylines(1)[0]};
+    pb.addTerm(std::make_unique<terms::FairingTerm>(pls, 2, "fair")).setWeight(3.0);
+    pb.addTerm(std::make_unique<AnchorTerm>(vars, targets)).setWeight(0.7);
+  }
+};
+
+AnchoredChain anchoredChain(int n, int stride, unsigned seed) {
+  AnchoredChain c{lattice::Lattice::parallelogram(1, n), {}, {}, {}, 0.0};
+  std::mt19937 rng(seed);
+  c.V = randomVertices(n, rng);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 3 * n; k += stride) {
+    c.vars.push_back(k);
+    c.targets.push_back(u(rng));
+  }
+  const Eigen::MatrixXd A = secondDifferences(n, 3 * n);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<int>(c.vars.size()), 3 * n);
+  Eigen::VectorXd t(c.vars.size());
+  for (size_t k = 0; k < c.vars.size(); ++k) B(k, c.vars[k]) = 1, t[k] = c.targets[k];
+  const Eigen::MatrixXd H = 3 * A.transpose() * A + 0.7 * B.transpose() * B;
+  // H may have a null space (affine motions of the polyline not pinned): the energy is unique.
+  const Eigen::VectorXd x = H.completeOrthogonalDecomposition().solve(0.7 * B.transpose() * t);
+  c.minEnergy = 3 * (A * x).squaredNorm() + 0.7 * (B * x - t).squaredNorm();
+  return c;
+}
+
 }  // namespace
 
 TEST(Solve, QuadraticMatchesDenseNormalEquations) {
-  const auto L = lattice::Lattice::parallelogram(1, 12);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::MatrixX3d V(12, 3);
-  for (int v = 0; v < 12; ++v) V.row(v) << u(rng), u(rng), u(rng);
-  solve::Problem pb(V);
-  std::vector<const lattice::Polyline*> pls = {&L.polylines(1)[0]};
-  pb.addTerm(std::make_unique<terms::FairingTerm>(pls, 2, "fair")).setWeight(3.0);
-  std::vector<int> vars;
-  std::vector<double> targets;
-  for (int k = 0; k < 36; k += 5) vars.push_back(k), targets.push_back(u(rng));
-  pb.addTerm(std::make_unique<AnchorTerm>(vars, targets)).setWeight(0.7);
-  // Dense reference: minimize 3‖Ax‖² + 0.7‖Bx - t‖².
-  const Eigen::MatrixXd A = secondDifferences(12, 36);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(8, 36);
-  Eigen::VectorXd t(8);
-  for (int k = 0; k < 8; ++k) B(k, vars[k]) = 1, t[k] = targets[k];
-  const Eigen::MatrixXd H = 3 * A.transpose() * A + 0.7 * B.transpose() * B;
-  Eigen::VectorXd expected = H.completeOrthogonalDecomposition().solve(0.7 * B.transpose() * t);
+  const AnchoredChain c = anchoredChain(12, 5, 1);
+  ASSERT_EQ(c.vars.size(), 8u);
+  solve::Problem pb(c.V);
+  c.addTerms(pb);
   solve::Options opt;
   opt.functionTolerance = 1e-15;
   const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
   ASSERT_TRUE(s.usable()) << s.message;
-  // The quadratic may have a null space (affine motions of the polyline not pinned): compare
-  // energies, which are unique, and the solution where H is definite.
-  const double eExpected =
-      3 * (A * expected).squaredNorm() + 0.7 * (B * expected - t).squaredNorm();
-  EXPECT_NEAR(s.finalEnergy, eExpected, 1e-10 * std::max(1.0, eExpected));
+  EXPECT_NEAR(s.finalEnergy, c.minEnergy, 1e-10 * std::max(1.0, c.minEnergy));
 }
 
 TEST(Solve, RosenbrockConverges) {
@@ -236,14 +268,7 @@ class LinkTerm : public solve::Term {
 TEST(Solve, EveryLinearSolverMatchesDenseNormalEquations) {
   const auto L = lattice::Lattice::parallelogram(1, 12);
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::MatrixX3d V(12, 3);
-  for (int v = 0; v < 12; ++v) {
-    const double a = u(rng);
-    const double b = u(rng);
-    const double c = u(rng);
-    V.row(v) << a, b, c;
-  }
+  const Eigen::MatrixX3d V = randomVertices(12, rng);
   using Choice = std::pair<solve::Options::LinearSolver, solve::Options::Preconditioner>;
   for (const Choice& choice :
        {Choice{solve::Options::LinearSolver::Pcg, solve::Options::Preconditioner::BlockJacobi},
@@ -322,38 +347,12 @@ TEST(Solve, TruncatedStepsStillConverge) {
 // later for a larger η: so fewer PCG iterations and a higher energy for a larger η, every one
 // below E0, and η = 0 (residual tolerance 1e-12) lands on the dense normal equations' minimum.
 TEST(Solve, TruncatedStepsFollowTheModelTest) {
-  const int nv = 40;
-  const auto L = lattice::Lattice::parallelogram(1, nv);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::MatrixX3d V(nv, 3);
-  for (int v = 0; v < nv; ++v) {
-    const double a = u(rng);
-    const double b = u(rng);
-    const double c = u(rng);
-    V.row(v) << a, b, c;
-  }
-  std::vector<int> vars;
-  std::vector<double> targets;
-  for (int k = 0; k < 3 * nv; k += 13) {
-    vars.push_back(k);
-    targets.push_back(u(rng));
-  }
-  const int n = 3 * nv;
-  const Eigen::MatrixXd A = secondDifferences(nv, n);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<int>(vars.size()), n);
-  Eigen::VectorXd t(vars.size());
-  for (size_t k = 0; k < vars.size(); ++k) B(k, vars[k]) = 1, t[k] = targets[k];
-  const Eigen::MatrixXd H = 3 * A.transpose() * A + 0.7 * B.transpose() * B;
-  const Eigen::VectorXd xs = H.completeOrthogonalDecomposition().solve(0.7 * B.transpose() * t);
-  const double eMin = 3 * (A * xs).squaredNorm() + 0.7 * (B * xs - t).squaredNorm();
+  const AnchoredChain c = anchoredChain(40, 13, 11);
   int lastIterations = 1 << 30, exactIterations = 0, strictIterations = 0;
   double lastEnergy = -1.0;
   for (double eta : {0.0, 0.01, 0.1, 0.5}) {
-    solve::Problem pb(V);
-    std::vector<const lattice::Polyline*> pls = {&L.polylines(1)[0]};
-    pb.addTerm(std::make_unique<terms::FairingTerm>(pls, 2, "fair")).setWeight(3.0);
-    pb.addTerm(std::make_unique<AnchorTerm>(vars, targets)).setWeight(0.7);
+    solve::Problem pb(c.V);
+    c.addTerms(pb);
     solve::Options opt;
     opt.maxIterations = 1;
     opt.initialLambda = 1e-14;
@@ -368,7 +367,7 @@ TEST(Solve, TruncatedStepsFollowTheModelTest) {
     EXPECT_LE(s.pcgIterations, lastIterations) << eta;
     EXPECT_GE(s.finalEnergy, lastEnergy - 1e-12 * s.initialEnergy) << eta;
     if (eta == 0.0) {
-      EXPECT_NEAR(s.finalEnergy, eMin, 1e-9 * std::max(1.0, eMin));
+      EXPECT_NEAR(s.finalEnergy, c.minEnergy, 1e-9 * std::max(1.0, c.minEnergy));
       exactIterations = static_cast<int>(s.pcgIterations);
     }
     if (eta == 0.5) EXPECT_LT(s.pcgIterations, exactIterations / 2) << "η 0.5 truncates";
