@@ -3,7 +3,7 @@
 # behind CHOLMOD's supernodal factorization, several times faster than the reference BLAS;
 # Chromium runs the report.html tests; clang-14 with its sanitizer and libFuzzer runtimes builds
 # scripts/sanitize.sh; pybind11 with python3-dev, numpy and pytest build and test the Python
-# module), then the pinned npm packages of report.html.
+# module; Ceres Solver builds hexweb-ceres-peer, the benchmarks' peer on the same functional), then the pinned npm packages of report.html.
 # Idempotent: what is present is skipped, so a second run costs a few seconds.
 #   scripts/install-deps.sh            everything, FreeCAD included (needed by the FreeCAD tests)
 #   scripts/install-deps.sh --no-freecad   build dependencies only
@@ -13,7 +13,7 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
       libocct-data-exchange-dev libtbb-dev libeigen3-dev libsuitesparse-dev libnlopt-cxx-dev
       libopenblas0-pthread
-      nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev chromium chromium-driver
+      nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libceres-dev chromium chromium-driver
       clang-14 libclang-rt-14-dev libfuzzer-14-dev
       pybind11-dev python3-dev python3-numpy python3-pytest)
 # xvfb and xauth: xvfb-run gives the FreeCAD GUI test (tests/apps/freecad_gui) its X display.

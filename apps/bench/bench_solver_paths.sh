@@ -17,20 +17,7 @@ trap 'rm -rf "$work"' EXIT
 reps=${BENCH_REPS:-3}
 sizes=${BENCH_SIZES:-5000 20000}
 source "$(dirname "$0")/run_medians.sh"
-python3 - "$work/dome.obj" <<'PY'
-import sys
-nx, ny = 121, 93
-with open(sys.argv[1], "w") as o:
-    for j in range(ny):
-        for i in range(nx):
-            x = -1.3 + 2.6 * i / (nx - 1)
-            y = -1.0 + 2.0 * j / (ny - 1)
-            o.write("v %.9f %.9f %.9f\n" % (x, y, 0.9 - 0.25 * x * x - 0.18 * y * y + 0.05 * x * y))
-    for j in range(ny - 1):
-        for i in range(nx - 1):
-            a = j * nx + i + 1
-            o.write("f %d %d %d\nf %d %d %d\n" % (a, a + 1, a + nx + 1, a, a + nx + 1, a + nx))
-PY
+python3 "$(dirname "$0")/make_dome.py" "$work/dome.obj"
 job() {  # job FILE VERTICES SOLVER-JSON
   cat >"$1" <<JOB
 { "format": "hexweb-job/1", "name": "dome", "units": "m",
