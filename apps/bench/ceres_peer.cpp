@@ -17,7 +17,8 @@
 //                       paper eq. (10) in its all-families form; D the start's bounding-box
 //                       diagonal, e its mean edge (hexweb's scaling of the paper's 1/e²)
 //   fairing II / III    v0 − 2v1 + v2, v0 − 3v1 + 3v2 − v3 per stencil (3 rows, one summand)
-//   proximity           dist(v, Φ) per vertex (web-to-reference)
+//   proximity           dist(v, Φ) per vertex (web-to-reference); in a solve by default the
+//                       distance to the tangent plane at the closest point, held per step
 //   boundary (on-web)   dist(x, Ψ) per curve sample x (max(64, 4·length/e) samples, paper
 //                       f_bdry): the closest point of the web within a patch around the sample's
 //                       foot triangle (its 2-ring); when a foot reaches the patch's rim the solve
@@ -25,6 +26,7 @@
 //                       it had
 //
 //   hexweb-ceres-peer JOB START_WEB [-o WEB] [--report FILE] [--linear cgnr|sparse]
+//                     [--proximity tangent|distance]
 //                     [--max-iterations N] [--target-planarity P] [--threads N] [--time-limit S]
 //   hexweb-ceres-peer JOB START_WEB --measure WEB...   E of each web (planes fitted), JSON
 //   hexweb-ceres-peer JOB START_WEB --self-test        central differences of every Jacobian
@@ -195,13 +197,35 @@ class FairCost<4> : public ceres::SizedCostFunction<3, 3, 3, 3, 3> {
 
 // √λ times the signed distance of v to Φ (the sign: the side of the surface normal at the
 // closest point): smooth through Φ; gradient the unit direction from the closest point.
+// Held (`--proximity tangent`, the default of a solve): the distance to the tangent plane at the
+// closest point p' with the surface normal n' there, n'·(x − p'), p' and n' updated after each
+// accepted step (hexweb's formulation). The exact distance has creases at the reference mesh's
+// edges, which stall Gauss-Newton once the web is finer than the mesh (80k vertices on the
+// 121 x 93 dome: E stuck at 6e-10, planarity 2e-5 after 100 iterations; held: planarity 1e-5 in
+// 12 iterations). Ceres' stored cost of the current point is the one before the update.
 // The variables are the solve's coordinates x = (v - c)/D.
 class ProximityCost : public ceres::SizedCostFunction<1, 3> {
  public:
   ProximityCost(const hexweb::reference::Surface& s, double w, const Vec3& c, double D)
       : surface_(s), s_(w), c_(c), D_(D) {}
+  bool held = false;
+  Vec3 hp, hn;
+  // Holds the closest point and the normal at x.
+  void hold(const double* p) {
+    const Vec3 x(p[0], p[1], p[2]);
+    const auto cp = surface_.closest(c_ + D_ * x);
+    hp = (cp.point - c_) / D_;
+    hn = cp.normal;
+    held = true;
+  }
   bool Evaluate(double const* const* p, double* r, double** J) const override {
     const Vec3 x(p[0][0], p[0][1], p[0][2]);
+    if (held) {
+      r[0] = s_ * hn.dot(x - hp);
+      if (J && J[0])
+        for (int i = 0; i < 3; ++i) J[0][i] = s_ * hn[i];
+      return true;
+    }
     const auto cp = surface_.closest(c_ + D_ * x);
     const Vec3 d = x - (cp.point - c_) / D_;
     const double len = d.norm();
@@ -404,6 +428,7 @@ struct PeerProblem {
   std::vector<std::vector<int>> vertexTris;  // per web vertex, its triangles
   Eigen::MatrixX3i F;
   std::vector<Block> blocks;
+  std::vector<std::pair<ProximityCost*, int>> prox;
   std::map<std::string, std::vector<ceres::ResidualBlockId>> termBlocks;
   std::unique_ptr<PlaneManifold> manifold = std::make_unique<PlaneManifold>();  // outlives problem
   ceres::Problem problem;
@@ -541,8 +566,11 @@ struct PeerProblem {
       if (job.proximity.mode != "web-to-reference")
         refuse("proximity.mode", "\"" + job.proximity.mode + "\" (\"web-to-reference\" is)");
       const double s = std::sqrt(job.proximity.weight / L.numVertices());
-      for (int v = 0; v < L.numVertices(); ++v)
-        add("proximity", new ProximityCost(*lj.surface, s, c, D), {vx(v)});
+      for (int v = 0; v < L.numVertices(); ++v) {
+        auto* pc = new ProximityCost(*lj.surface, s, c, D);
+        add("proximity", pc, {vx(v)});
+        prox.push_back({pc, v});
+      }
     }
     if (job.boundary.enabled) {
       if (job.boundary.mode != "on-web")
@@ -773,6 +801,7 @@ struct Trace : public ceres::IterationCallback {
   std::optional<int> targetIt;
   double targetPlanarity = 0.0;
   bool rim = false;
+  bool heldProximity = true;
   double radius = 1e4;
   nlohmann::json rows = nlohmann::json::array();
   Trace(PeerProblem& p, std::optional<double> t, const hexweb::analysis::QualityRequest& q)
@@ -803,6 +832,8 @@ struct Trace : public ceres::IterationCallback {
       }
     }
     callbackS += seconds(c0, Clock::now());
+    if (heldProximity && (s.step_is_successful || s.iteration == 0))  // solve time
+      for (auto& [pc, v] : P.prox) pc->hold(P.vx(v));
     // The feet against the patches' rims: the peer's closest-point update, solve time.
     if (out == ceres::SOLVER_CONTINUE && !P.patches.empty() && s.step_is_successful &&
         s.iteration > 0) {
@@ -820,12 +851,12 @@ struct Trace : public ceres::IterationCallback {
 };
 
 int usage() {
-  std::fprintf(
-      stderr,
-      "usage: hexweb-ceres-peer JOB START_WEB [-o WEB] [--report FILE] [--linear "
-      "cgnr|sparse] [--max-iterations N] [--target-planarity P] [--threads N] [--time-limit S]\n"
-      "       hexweb-ceres-peer JOB START_WEB --measure WEB...\n"
-      "       hexweb-ceres-peer JOB START_WEB --self-test\n");
+  std::fprintf(stderr,
+               "usage: hexweb-ceres-peer JOB START_WEB [-o WEB] [--report FILE] [--linear "
+               "cgnr|sparse] [--proximity tangent|distance] [--max-iterations N] "
+               "[--target-planarity P] [--threads N] [--time-limit S]\n"
+               "       hexweb-ceres-peer JOB START_WEB --measure WEB...\n"
+               "       hexweb-ceres-peer JOB START_WEB --self-test\n");
   return 2;
 }
 
@@ -835,7 +866,7 @@ int main(int argc, char** argv) try {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.size() < 2) return usage();
   const std::string jobFile = args[0], startFile = args[1];
-  std::string out, report, linear = "cgnr";
+  std::string out, report, linear = "cgnr", proximity = "tangent";
   int maxIt = 100, threads = 2;
   double timeLimit = 600.0;
   std::optional<double> target;
@@ -866,6 +897,8 @@ int main(int argc, char** argv) try {
       report = value();
     else if (a == "--linear")
       linear = value();
+    else if (a == "--proximity")
+      proximity = value();
     else if (a == "--max-iterations")
       maxIt = static_cast<int>(number(1, 100000));
     else if (a == "--target-planarity")
@@ -886,6 +919,8 @@ int main(int argc, char** argv) try {
   }
   if (linear != "cgnr" && linear != "sparse")
     throw std::runtime_error("--linear: expected cgnr or sparse, got " + linear);
+  if (proximity != "tangent" && proximity != "distance")
+    throw std::runtime_error("--proximity: expected tangent or distance, got " + proximity);
   for (const std::string& f : {out, report}) {  // before the solve, not after it
     if (f.empty()) continue;
     const auto dir = std::filesystem::absolute(f).parent_path();
@@ -919,7 +954,14 @@ int main(int argc, char** argv) try {
     const double e = hexweb::analysis::measureQuality(start, bare).meanEdge;
     for (int k = 0; k < P.X.size(); ++k)
       P.X.data()[k] += 0.03 * e / P.D * std::sin(12.9898 * k + 1.0);
-    const double worst = selfTest(P);
+    double worst = selfTest(P);
+    if (!P.prox.empty()) {  // and the held form, at points off its tangent planes
+      for (auto& [pc, v] : P.prox) pc->hold(P.vx(v));
+      for (int k = 0; k < P.X.size(); ++k)
+        P.X.data()[k] += 0.01 * e / P.D * std::cos(7.233 * k + 2.0);
+      std::printf("held proximity:\n");
+      worse(worst, selfTest(P));
+    }
     return worst < 1e-5 ? 0 : 1;
   }
   const auto e0 = measureAt(lj, start, start.V);
@@ -942,6 +984,7 @@ int main(int argc, char** argv) try {
   hexweb::analysis::QualityRequest planarOnly;  // the planarity figure alone
   planarOnly.measureTriviality = false;
   Trace trace(P, target, planarOnly);
+  trace.heldProximity = proximity == "tangent";
   o.callbacks.push_back(&trace);
 
   ceres::Solver::Summary sum;
@@ -981,6 +1024,7 @@ int main(int argc, char** argv) try {
                       {"start", startFile},
                       {"vertices", start.V.rows()},
                       {"linear_solver", linear},
+                      {"proximity", proximity},
                       {"planes", P.planes.size()},
                       {"residuals", P.problem.NumResiduals()},
                       {"parameters", P.problem.NumParameters()},
