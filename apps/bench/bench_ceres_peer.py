@@ -156,11 +156,11 @@ def main():
             for path, extra in (("default", {}), ("truncated", TRUNCATED)):
                 for lv, lvs in (("1 level", {"levels": 1}), ("levels", {})):
                     jf = job(case, n, dict(full, **lvs, **extra))
-                    runs["hexweb %s, %s" % (path, lv)] = (jf, median_runs(
-                        lambda: hexweb_run(jf, os.path.join(work, "out")), n))
-                    os.replace(runs["hexweb %s, %s" % (path, lv)][1]["web"],
-                               os.path.join(work, "w-%d.json" % len(runs)))
-                    runs["hexweb %s, %s" % (path, lv)][1]["web"] = os.path.join(work, "w-%d.json" % len(runs))
+                    r = median_runs(lambda: hexweb_run(jf, os.path.join(work, "out")), n)
+                    kept = os.path.join(work, "w-%d.json" % len(runs))  # out/ is reused
+                    os.replace(r["web"], kept)
+                    r["web"] = kept
+                    runs["hexweb %s, %s" % (path, lv)] = (jf, r)
             for lin in ("cgnr", "sparse"):
                 jf = job(case, n, {})
                 out = os.path.join(work, "ceres-%s-%s-%d" % (lin, case, n))

@@ -334,6 +334,7 @@ struct Patch {
   Vec3 x;
   std::vector<int> vertices;             // web vertex ids: the parameter blocks
   std::vector<std::array<int, 3>> tris;  // local indices into `vertices`
+  std::vector<int> webTris;              // per triangle: its web triangle id
   std::vector<char> rim;                 // per local vertex: on the patch's outer ring
 };
 
@@ -356,6 +357,19 @@ Foot footOnPatch(const Patch& P, double const* const* p) {
     if (d < f.dist) f = {static_cast<int>(t), q, bary, d};
   }
   return f;
+}
+
+// The foot of the patch's sample at the current vertex positions X (row-major #V x 3).
+Foot footAt(const Patch& P, const double* X) {
+  std::vector<const double*> ps;
+  for (int v : P.vertices) ps.push_back(X + 3 * v);
+  return footOnPatch(P, ps.data());
+}
+
+// The foot's triangle touches the patch's outer ring: the foot may be leaving the patch.
+bool atRim(const Patch& P, const Foot& f) {
+  const auto& T = P.tris[f.tri];
+  return P.rim[T[0]] || P.rim[T[1]] || P.rim[T[2]];
 }
 
 // √λ dist(x, Ψ) over the patch, signed by the side of the foot triangle's normal (smooth through
@@ -448,12 +462,16 @@ struct PeerProblem {
   // (every term's energy scales with D²).
   PeerProblem(const hexweb::pipeline::LoadedJob& job, Web w, const Web& startWeb)
       : lj(job), web(std::move(w)), problem(problemOptions()) {
+    hexweb::analysis::QualityRequest bare;
+    bare.measureTriviality = false;
+    const auto start = hexweb::analysis::measureQuality(startWeb, bare);
+    meanEdge = start.meanEdge > 0 ? start.meanEdge : 1.0;
+    D = start.bboxDiagonal > 0 ? start.bboxDiagonal : 1.0;
     c = startWeb.V.colwise().mean().transpose();
-    D = (startWeb.V.colwise().maxCoeff() - startWeb.V.colwise().minCoeff()).norm();
-    if (!(D > 0.0)) D = 1.0;
     X = (web.V.rowwise() - c.transpose()) / D;
-    build(startWeb);
+    build();
   }
+  double meanEdge = 1.0;  // the start's
   Vec3 c;
   double D = 1.0;
   ~PeerProblem() = default;
@@ -473,14 +491,9 @@ struct PeerProblem {
                              " is not built by the Ceres peer");
   }
 
-  void build(const Web& startWeb) {
+  void build() {
     const auto& job = lj.job;
     const auto& L = web.lattice;
-    hexweb::analysis::QualityRequest bare;
-    bare.measureTriviality = false;
-    const auto start = hexweb::analysis::measureQuality(startWeb, bare);
-    const double scale = start.meanEdge > 0 ? start.meanEdge : 1.0;
-    const double diag = start.bboxDiagonal > 0 ? start.bboxDiagonal : 1.0;
     for (int v = 0; v < L.numVertices(); ++v) problem.AddParameterBlock(vx(v), 3);
 
     // Geodesic: the three families on every polyline (the all-families form) or refused.
@@ -508,7 +521,7 @@ struct PeerProblem {
         if (L.isInterior(v)) interior.push_back(v);
       const double lambda = geodesicW / 3.0 / (3.0 * static_cast<double>(interior.size()));
       // Δω·D²/e in job units is Δω·D/e at diagonal 1 (the energy's D² is added in energies()).
-      const double s = std::sqrt(lambda) * diag / scale;
+      const double s = std::sqrt(lambda) * D / meanEdge;
       for (int v : interior) {
         const auto ring = L.ring(v);
         std::vector<double*> ps = {vx(v)};
@@ -577,7 +590,7 @@ struct PeerProblem {
         refuse("boundary.mode", "\"" + job.boundary.mode + "\" (\"on-web\" is)");
       const int n = job.boundary.samples > 0
                         ? job.boundary.samples
-                        : std::max(64, static_cast<int>(4.0 * lj.boundary->length() / scale));
+                        : std::max(64, static_cast<int>(4.0 * lj.boundary->length() / meanEdge));
       boundaryS = std::sqrt(job.boundary.weight / n);
       F = hexweb::lattice::triangleMatrix(L);
       vertexTris.assign(L.numVertices(), {});
@@ -600,6 +613,7 @@ struct PeerProblem {
     P.x = x;
     P.vertices.clear();
     P.tris.clear();
+    P.webTris.clear();
     P.rim.clear();
     std::map<int, int> local;
     std::vector<int> ring = {F(tri, 0), F(tri, 1), F(tri, 2)};
@@ -619,7 +633,10 @@ struct PeerProblem {
     for (int v : P.vertices)
       for (int t : vertexTris[v])
         if (local.count(F(t, 0)) && local.count(F(t, 1)) && local.count(F(t, 2))) tris.insert(t);
-    for (int t : tris) P.tris.push_back({local[F(t, 0)], local[F(t, 1)], local[F(t, 2)]});
+    for (int t : tris) {
+      P.tris.push_back({local[F(t, 0)], local[F(t, 1)], local[F(t, 2)]});
+      P.webTris.push_back(t);
+    }
   }
 
   ceres::ResidualBlockId addPatch(const Patch& P) {
@@ -632,17 +649,10 @@ struct PeerProblem {
   int rebuildPatches() {
     int rebuilt = 0;
     for (size_t k = 0; k < patches.size(); ++k) {
-      Patch& P = *patches[k];
-      std::vector<const double*> ps;
-      for (int v : P.vertices) ps.push_back(vx(v));
-      const Foot f = footOnPatch(P, ps.data());
-      const auto& T = P.tris[f.tri];
-      if (!P.rim[T[0]] && !P.rim[T[1]] && !P.rim[T[2]]) continue;
-      int webTri = -1;  // the web triangle of the foot
-      for (int t : vertexTris[P.vertices[T[0]]]) {
-        std::set<int> a = {F(t, 0), F(t, 1), F(t, 2)};
-        if (a.count(P.vertices[T[1]]) && a.count(P.vertices[T[2]])) webTri = t;
-      }
+      const Patch& P = *patches[k];
+      const Foot f = footAt(P, X.data());
+      if (!atRim(P, f)) continue;
+      const int webTri = P.webTris[f.tri];
       problem.RemoveResidualBlock(patchBlocks[k]);  // deletes its cost, which refers to P
       auto fresh = std::make_unique<Patch>();
       makePatch(*fresh, P.x, webTri);
@@ -837,13 +847,8 @@ struct Trace : public ceres::IterationCallback {
     // The feet against the patches' rims: the peer's closest-point update, solve time.
     if (out == ceres::SOLVER_CONTINUE && !P.patches.empty() && s.step_is_successful &&
         s.iteration > 0) {
-      for (const auto& patch : P.patches) {
-        std::vector<const double*> ps;
-        for (int v : patch->vertices) ps.push_back(P.vx(v));
-        const Foot f = footOnPatch(*patch, ps.data());
-        const auto& T = patch->tris[f.tri];
-        if (patch->rim[T[0]] || patch->rim[T[1]] || patch->rim[T[2]]) rim = true;
-      }
+      for (const auto& patch : P.patches)
+        if (atRim(*patch, footAt(*patch, P.X.data()))) rim = true;
       if (rim) out = ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     return out;
@@ -949,9 +954,7 @@ int main(int argc, char** argv) try {
   if (self) {
     // Off the reference and the curve by a few percent of an edge (deterministic), where the
     // distances are smooth (on the reference mesh they have creases at its edges).
-    hexweb::analysis::QualityRequest bare;
-    bare.measureTriviality = false;
-    const double e = hexweb::analysis::measureQuality(start, bare).meanEdge;
+    const double e = P.meanEdge;
     for (int k = 0; k < P.X.size(); ++k)
       P.X.data()[k] += 0.03 * e / P.D * std::sin(12.9898 * k + 1.0);
     double worst = selfTest(P);
