@@ -174,6 +174,7 @@ std::string qualityToJson(const analysis::QualityReport& q, const analysis::Qual
     s["linear_solver"] = summary->linearSolver;
     s["pcg_iterations"] = summary->pcgIterations;
     s["pcg_fallbacks"] = summary->pcgFallbacks;
+    s["exact_finish_at"] = summary->exactFinishAt;
     s["initial_energy"] = summary->initialEnergy;
     s["final_energy"] = summary->finalEnergy;
     json terms = json::array();

@@ -14,8 +14,9 @@ Cases (BENCH_CASES, default "planar geodesic"):
   geodesic  three geodesic families through the closed curve of Fig. 7 (w 8e-5), fairing II
             (1), the curve on the web (1); BENCH_GEODESIC_SIZES (default "8000 20000")
 Runs per case and size (BENCH_REPS, default 3, medians of the solve times; the rest from the
-last run): hexweb with its defaults and with the truncated path (block-jacobi,
-pcg_model_tolerance 0.01), one level and the default levels, at most 100 iterations; Ceres
+last run): hexweb with its defaults (block-Jacobi PCG with truncated steps and the exact finish)
+and with the former default (`former`: vertex-decoupled, pcg_model_tolerance 0), one level and
+the default levels, at most 100 iterations; Ceres
 cgnr and sparse, at most 100 iterations. With levels, hexweb's "solve s" and "its" are the
 finest level's (quality.json) and "wall s" covers every level: compare wall there.
 Target runs: hexweb's solve time includes its per-iteration check of the targets (with `stop:
@@ -50,7 +51,7 @@ sizes = {"planar": [int(n) for n in os.environ.get("BENCH_PLANAR_SIZES", "5000 2
          "geodesic": [int(n) for n in os.environ.get("BENCH_GEODESIC_SIZES", "8000 20000").split()]}
 work = tempfile.mkdtemp(prefix="hexweb-bench-ceres.")
 
-TRUNCATED = {"pcg_preconditioner": "block-jacobi", "pcg_model_tolerance": 0.01}
+FORMER = {"pcg_preconditioner": "vertex-decoupled", "pcg_model_tolerance": 0}
 
 
 def job(case, n, solver):
@@ -153,7 +154,7 @@ def main():
             os.replace(os.path.join(sdir, "web-untrimmed.json" if q.get("trimmed") else "web.json"), start)
             runs = {}
             full = {"max_iterations": 100, "stop": "energy", "time_limit_s": 600}
-            for path, extra in (("default", {}), ("truncated", TRUNCATED)):
+            for path, extra in (("default", {}), ("former", FORMER)):
                 for lv, lvs in (("1 level", {"levels": 1}), ("levels", {})):
                     jf = job(case, n, dict(full, **lvs, **extra))
                     r = median_runs(lambda: hexweb_run(jf, os.path.join(work, "out")), n)
@@ -185,7 +186,7 @@ def main():
                     "  ".join("%9s" % fmt(f.get(c)) for c in cols), r["message"][:40]))
             if case == "planar":
                 print("%6d  to planarity <= 1e-5:" % n)
-                for path, extra in (("default", {}), ("truncated", TRUNCATED)):
+                for path, extra in (("default", {}), ("former", FORMER)):
                     for lv, lvs in (("1 level", {"levels": 1}), ("levels", {})):
                         jf = job(case, n, dict({"max_iterations": 200, "targets": {"planarity": 1e-5},
                                                 "stop": "energy", "time_limit_s": 600}, **lvs, **extra))

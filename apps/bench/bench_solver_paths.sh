@@ -8,7 +8,8 @@
 #   target   stop at planarity <= 1e-5 (relative), one level and the default levels (with
 #            levels, iterations and solve time are the finest level's; wall covers all)
 #   100 it   at most 100 iterations, one level, to convergence (`stop: energy`)
-# Paths: `default` (the job's defaults) and `truncated` (block-jacobi, pcg_model_tolerance 0.01).
+# Paths: `default` (the job's defaults: block-Jacobi PCG, truncated steps, the exact finish) and
+# `former` (the default until the exact finish: vertex-decoupled, pcg_model_tolerance 0).
 #   bench_solver_paths.sh HEXWEB            BENCH_SIZES="5000 20000" (add 80000: ~10 min more)
 set -euo pipefail
 hexweb=$(readlink -f "${1:?usage: bench_solver_paths.sh HEXWEB}")
@@ -32,11 +33,11 @@ job() {  # job FILE VERTICES SOLVER-JSON
   "solver": { "time_limit_s": 300, "stop": "energy" $3 } }
 JOB
 }
-declare -A path=([default]="" [truncated]=', "pcg_preconditioner": "block-jacobi", "pcg_model_tolerance": 0.01')
+declare -A path=([default]="" [former]=', "pcg_preconditioner": "vertex-decoupled", "pcg_model_tolerance": 0')
 echo "machine: $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), load $(cut -d' ' -f1 /proc/loadavg); medians of $reps"
 printf '%6s %-10s %-14s %9s %9s %6s %10s %10s %10s  %s\n' '#V' path run 'wall [s]' 'solve [s]' iters planarity 'fair III' 'm_prox' 'message'
 for n in $sizes; do
-  for p in default truncated; do
+  for p in default former; do
     for run in target-1level target-levels 100it-1level; do
       case $run in
         target-1level) s=', "levels": 1, "max_iterations": 200, "targets": { "planarity": 1e-5 }' ;;

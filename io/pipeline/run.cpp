@@ -516,6 +516,8 @@ class FigureStall {
     }
     return true;
   }
+  // Forgets the history (the steps changed: the exact finish).
+  void restart() { history_.clear(); }
   std::string message() const {
     return "figures stopped improving (none by " + std::to_string(int(kFigureGain * 100)) +
            "% in " + std::to_string(patience_) + " iterations)";
@@ -731,36 +733,49 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   bool targetsReached = false, stalled = false;
   lattice::Web probe = web;
   FigureStall stall(job.solver.stopWhenFiguresStall ? kStallPatience : 0);
+  using solve::Verdict;
   opt.callback = [&](const solve::IterationInfo& it) {
     if (control.progress) control.progress(it, names);
-    if (control.cancelled()) return false;
-    if (!it.accepted) return true;
-    if (targets.empty() && !stall.enabled()) return true;
+    if (control.cancelled()) return Verdict::Stop;
+    if (!it.accepted) return Verdict::Continue;
+    if (targets.empty() && !stall.enabled()) return Verdict::Continue;
     for (int v = 0; v < probe.V.rows(); ++v)
       probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];
     if (stall.enabled()) {  // every figure, once
       const analysis::QualityReport all = analysis::measureQuality(probe, qreq);
       targetsReached = !targets.empty() && meetsTargets(all, targets);
-      if (targetsReached) return false;
-      stalled = stall.push(all);
-      return !stalled;
+      if (targetsReached) return Verdict::Stop;
+      if (!stall.push(all)) return Verdict::Continue;
+      // Stalled truncated steps: the solver finishes with exact ones, watched afresh.
+      if (it.inexact) {
+        stall.restart();
+        return Verdict::FinishExactly;
+      }
+      stalled = true;
+      return Verdict::Stop;
     }
     // Targets only: the distance figures once the others hold.
     targetsReached = meetsTargets(analysis::measureQuality(probe, cheap), targets) &&
                      meetsTargets(analysis::measureQuality(probe, qreq), targets);
-    return !targetsReached;
+    return targetsReached ? Verdict::Stop : Verdict::Continue;
   };
   solve::Summary summary;
   const bool cancelledBefore = control.cancelled();
-  if (cancelledBefore || atTargets) {  // no iteration: the level's start is its result
-    summary.termination =
-        cancelledBefore ? solve::Termination::UserStopped : solve::Termination::Converged;
+  // No time left (solver.time_limit_s covers the whole run): the level makes no iteration.
+  const bool noTime = !(timeLimitS > 0.0);
+  if (cancelledBefore || atTargets || noTime) {  // no iteration: the level's start is its result
+    summary.termination = cancelledBefore ? solve::Termination::UserStopped
+                          : atTargets     ? solve::Termination::Converged
+                                          : solve::Termination::TimeLimit;
+    summary.message = atTargets || cancelledBefore ? "" : "time limit reached";
     summary.termNames = names;
+    // The closest-point terms' feet and planes as the solver would take them at its start.
+    for (const auto& t : problem.terms()) t->update(problem.x().data());
     summary.initialTermEnergies = summary.finalTermEnergies = problem.termEnergies(problem.x());
     for (double e : summary.finalTermEnergies) summary.finalEnergy += e;
     summary.initialEnergy = summary.finalEnergy;
     summary.numVariables = static_cast<int>(problem.x().size());
-    targetsReached = !cancelledBefore;
+    targetsReached = atTargets && !cancelledBefore;
   } else {
     summary = solve::solveLevenbergMarquardt(problem, opt);
   }
@@ -847,8 +862,7 @@ RunResult runJobHere(const LoadedJob& lj, const RunControl& control) {
     const double left = job.solver.timeLimitS - since(tSolve);
     const int iters =
         job.solver.coarseIterations > 0 ? job.solver.coarseIterations : job.solver.maxIterations;
-    const solve::Summary s =
-        solveLevel(lj, level, 1 << k, false, std::max(left, 1e-3), iters, control);
+    const solve::Summary s = solveLevel(lj, level, 1 << k, false, left, iters, control);
     coarseNote += (coarseNote.empty() ? "" : ", ") + std::to_string(s.iterations) + " on " +
                   std::to_string(chain[k].numVertices()) + " vertices";
     carried = std::move(level.V);
@@ -856,8 +870,7 @@ RunResult runJobHere(const LoadedJob& lj, const RunControl& control) {
   res.web = res.initial;
   if (carried.rows()) res.web.V = lattice::prolongPositions(chain[1], carried, chain[0]);
   const double left = job.solver.timeLimitS - since(tSolve);
-  res.summary =
-      solveLevel(lj, res.web, 1, true, std::max(left, 1e-3), job.solver.maxIterations, control);
+  res.summary = solveLevel(lj, res.web, 1, true, left, job.solver.maxIterations, control);
   res.levels = static_cast<int>(chain.size());
   if (!coarseNote.empty()) res.summary.message += " (after coarse levels: " + coarseNote + ")";
   res.cancelled = res.summary.termination == solve::Termination::UserStopped && control.cancelled();

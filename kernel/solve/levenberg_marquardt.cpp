@@ -218,7 +218,7 @@ class NormalEquations {
 //  - Jacobi: conjugate gradients preconditioned by the block diagonal of H + μD (a vertex's
 //    3×3 block, an auxiliary block such as a plane's (n, u) whole): O(#V) to set up, so an
 //    iteration costs little more than the matrix-vector products; its steps at a residual
-//    tolerance are far less exact (Options::pcgPreconditioner: opt-in).
+//    tolerance are far less exact (the default, with the model test and the exact finish).
 //  - Decoupled: conjugate gradients preconditioned by a CHOLMOD factorization of H + μD without
 //    the couplings between different vertices (fairing, geodesic). The auxiliary variables
 //    (planes, circles) couple whole polylines: this keeps every vertex-auxiliary coupling
@@ -302,6 +302,34 @@ class StepSolver {
     x = direct_.solve(b);
     lap(s.timeSolve);
     return x.size() == b.size() && x.allFinite();
+  }
+
+  // True while the steps are truncated or block-Jacobi ones: their stops (a small decrease,
+  // a stall, rejected steps) say that such steps no longer make progress, not that the
+  // minimum is reached.
+  bool inexact() const {
+    return method_ == Method::Jacobi || (method_ == Method::Decoupled && modelTolerance_ > 0.0);
+  }
+
+  // The exact finish: from now on, Decoupled PCG at the residual tolerance without the model
+  // test (the steps of the former default). False when the steps are exact already or the
+  // analysis fails.
+  bool finishExactly(Summary& s) {
+    if (!inexact()) return false;
+    const auto t = Clock::now();
+    modelTolerance_ = 0.0;
+    bool ok = true;
+    if (method_ == Method::Jacobi) {
+      method_ = Method::Decoupled;
+      ok = analyzeDecoupled();
+      if (!ok) {
+        method_ = Method::Direct;
+        ok = direct_.analyze(H_);
+      }
+    }
+    s.timeAnalyze += seconds(t, Clock::now());
+    if (ok) s.exactFinishAt = s.iterations;
+    return ok;
   }
 
   const char* methodName() const {
@@ -685,25 +713,27 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       info.energy = energy;
       info.termEnergies = energies;
       info.elapsedS = seconds(t0, Clock::now());
-      if (options.callback && !options.callback(info)) {
+      info.inexact = stepSolver.inexact() && options.exactFinish;
+      const Verdict verdict = options.callback ? options.callback(info) : Verdict::Continue;
+      if (verdict == Verdict::Stop) {
         s.termination = Termination::UserStopped;
         s.message = "stopped by the caller";
         break;
       }
-      if (stop) {  // reported above like every accepted iteration
-        s.termination = Termination::Converged;
-        s.message = "energy stalled (closest-point updates no longer improve it)";
-        break;
-      }
-      if (decrease <= options.functionTolerance * before) {
-        s.termination = Termination::Converged;
-        s.message = "relative energy decrease below tolerance";
-        break;
-      }
-      if (stepNorm <= options.stepTolerance * (x.norm() + options.stepTolerance)) {
-        s.termination = Termination::Converged;
-        s.message = "step below tolerance";
-        break;
+      const char* why = stop ? "energy stalled (closest-point updates no longer improve it)"
+                        : decrease <= options.functionTolerance * before
+                            ? "relative energy decrease below tolerance"
+                        : stepNorm <= options.stepTolerance * (x.norm() + options.stepTolerance)
+                            ? "step below tolerance"
+                            : nullptr;
+      const bool callerStop = verdict == Verdict::FinishExactly;
+      if (why || callerStop) {
+        if (!(info.inexact && stepSolver.finishExactly(s))) {
+          s.termination = callerStop ? Termination::UserStopped : Termination::Converged;
+          s.message = callerStop ? "stopped by the caller" : why;
+          break;
+        }
+        stalled = 0;  // the exact finish starts: its own stall count
       }
     } else {
       mu *= nu;
@@ -712,12 +742,19 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       info.energy = energy;
       info.termEnergies = energies;
       info.elapsedS = seconds(t0, Clock::now());
-      if (options.callback && !options.callback(info)) {
+      info.inexact = stepSolver.inexact() && options.exactFinish;
+      if (options.callback && options.callback(info) == Verdict::Stop) {
         s.termination = Termination::UserStopped;
         s.message = "stopped by the caller";
         break;
       }
       if (++rejected > options.maxRejected) {
+        if (info.inexact && stepSolver.finishExactly(s)) {
+          rejected = 0;
+          mu = std::max(options.initialLambda, mu / 1024.0);
+          nu = 2.0;
+          continue;
+        }
         s.termination = Termination::Converged;
         s.message = "no further decrease possible (steps rejected)";
         break;

@@ -11,6 +11,10 @@
 
 namespace hexweb::solve {
 
+// A callback's answer. FinishExactly: the caller's own stop test fired (its figures stalled);
+// stop, or, while IterationInfo::inexact, start the exact finish (Options::exactFinish).
+enum class Verdict { Continue, Stop, FinishExactly };
+
 struct Options {
   // Iteration limit (>= 1). Default 200.
   int maxIterations = 200;
@@ -30,9 +34,9 @@ struct Options {
   // function tolerance (closest-point terms make the energy jitter). Default 3.
   int maxStalled = 3;
   // Linear solver for the normal equations. Direct: CHOLMOD on JᵀJ + μD. Pcg: conjugate
-  // gradients preconditioned by CHOLMOD on JᵀJ + μD without vertex-vertex couplings
-  // (falls back to Direct when it does not converge). Auto: Pcg when the problem has
-  // auxiliary variables (planes, circles), else Direct. Default Auto.
+  // gradients with pcgPreconditioner (falling back to the next method when they do not
+  // converge). Auto: Pcg when the problem has auxiliary variables (planes, circles), else
+  // Direct. Default Auto.
   enum class LinearSolver { Auto, Direct, Pcg };
   LinearSolver linearSolver = LinearSolver::Auto;
   // PCG's preconditioner. VertexDecoupled: CHOLMOD on JᵀJ + μD without vertex-vertex
@@ -41,9 +45,9 @@ struct Options {
   // of JᵀJ + μD (a vertex, a plane), O(#V); when PCG does not converge within
   // pcgJacobiMaxIterations the solve moves on to VertexDecoupled. Cheap per step, but at a
   // given pcgTolerance its steps are far less exact; it pays with pcgModelTolerance. Default
-  // VertexDecoupled.
+  // BlockJacobi (with the model test and the exact finish below).
   enum class Preconditioner { VertexDecoupled, BlockJacobi };
-  Preconditioner pcgPreconditioner = Preconditioner::VertexDecoupled;
+  Preconditioner pcgPreconditioner = Preconditioner::BlockJacobi;
   // PCG stops at |residual| <= pcgTolerance·|rhs| (an inexact Gauss-Newton step; the energy
   // model's decrease is computed from the step taken). Default 1e-3.
   double pcgTolerance = 1e-3;
@@ -52,17 +56,25 @@ struct Options {
   // LM uses it with η = 0.1). A test on the model, so it means the same under any
   // preconditioner, unlike the residual tolerance; truncated steps regularize the step
   // themselves, as in a Steihaug trust region. With BlockJacobi and 0.01, the planar dome web
-  // (closest start, one level) reaches planarity 1e-5 in 12 iterations and 0.7 s of solve at
-  // 20k vertices (the defaults: 53 iterations, 30 s), and 100 iterations take 6.2 s (Ceres
-  // with CGNR + Jacobi: 37.5 s). Not the default: untuned 4k-vertex planar webs of the test
-  // suite (tests/apps/minimal: the steep bump, the sail vault) and the three-guide evolution
-  // end worse. Default 0 (off).
-  double pcgModelTolerance = 0.0;
+  // (closest start, one level) reaches planarity 1e-5 in 12 iterations and 0.75 s of solve at
+  // 20k vertices (VertexDecoupled at η 0: 53 iterations, 29 s), and 100 iterations take 5.9 s
+  // (54 s; Ceres with CGNR + Jacobi: 11.7 s to its convergence, at a higher energy). η 0.1 is
+  // too loose (the steep bump of tests/apps/minimal ends at 8 times the energy). Default 0.01.
+  double pcgModelTolerance = 0.01;
   // PCG iterations before falling back, VertexDecoupled and BlockJacobi. Defaults 300, 1000.
   int pcgMaxIterations = 300;
   int pcgJacobiMaxIterations = 1000;
-  // Called after each iteration (progress, cancellation: return false to stop).
-  std::function<bool(const struct IterationInfo&)> callback;
+  // While the steps are inexact (block Jacobi, or truncated by pcgModelTolerance), a stop
+  // test (relative decrease, stall, step size, rejected steps, the caller's FinishExactly)
+  // does not end the solve: it starts the exact finish, VertexDecoupled PCG at pcgTolerance
+  // without the model test, whose own stop tests end it. Truncated steps stop gaining before
+  // the minimum on some webs: the untuned 4k-vertex steep bump of tests/apps/minimal stopped
+  // at planarity 2.1e-5 and edge ratio 2.28 without the finish (or with it on the fine level
+  // only: its coarse level had set the basin), and at 5.5e-6 and 1.86 with it on every level
+  // (VertexDecoupled alone: 3.0e-6, 1.76). Default true.
+  bool exactFinish = true;
+  // Called after each iteration (progress, cancellation, the caller's own stop tests).
+  std::function<Verdict(const struct IterationInfo&)> callback;
 
   // True when every field is in range; otherwise false and a message naming the field.
   bool isValid(std::string* message) const;
@@ -80,6 +92,9 @@ struct IterationInfo {
   bool accepted = false;
   double elapsedS = 0.0;
   const double* x = nullptr;  // the current variables (valid during the callback)
+  // The steps are truncated or block-Jacobi ones and the exact finish is still to come
+  // (Options::exactFinish): a stop test now starts it instead of ending the solve.
+  bool inexact = false;
 };
 
 struct Summary {
@@ -107,6 +122,7 @@ struct Summary {
   std::string linearSolver;     // "pcg-jacobi", "pcg" or "direct" (at the end)
   long pcgIterations = 0;       // conjugate-gradient iterations in all
   int pcgFallbacks = 0;         // times PCG did not converge and the next method took over
+  int exactFinishAt = 0;        // the iteration after which the exact finish began (0: it did not)
   bool usable() const { return termination != Termination::Failure; }
 };
 

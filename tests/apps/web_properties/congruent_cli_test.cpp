@@ -184,9 +184,9 @@ TEST(CongruentCli, AcrossTheMeridiansTheReportNamesTheWorstPolylines) {
   ASSERT_TRUE(c.is_object()) << q.dump();
   ASSERT_EQ(c["polylines"].size(), 9u);  // every L1 polyline
   const auto& worst = c["polylines"][0];
-  // Measured 5.2e-4 (the meridian job reaches 2.9e-5): not within the 1e-4 the achievable
-  // model meets, while the web stays on the surface.
-  EXPECT_GT(worst["relative"].get<double>(), 2e-4) << "not achievable on the surface";
+  // Measured 1.45e-4 (5.2e-4 before the exact finish; the meridian job reaches 2.9e-5): not
+  // within the 1e-4 the achievable model meets, while the web stays on the surface.
+  EXPECT_GT(worst["relative"].get<double>(), 1e-4) << "not achievable on the surface";
   EXPECT_LE(q["figures"]["proximity"]["relative"].get<double>(), 1e-4);
   EXPECT_DOUBLE_EQ(worst["relative"].get<double>(), c["relative"].get<double>());
   for (size_t k = 1; k < c["polylines"].size(); ++k)

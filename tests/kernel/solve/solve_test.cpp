@@ -305,6 +305,7 @@ TEST(Solve, EveryLinearSolverMatchesDenseNormalEquations) {
     opt.pcgTolerance = 1e-10;
     opt.linearSolver = choice.first;
     opt.pcgPreconditioner = choice.second;
+    opt.exactFinish = false;  // each method alone
     const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
     ASSERT_TRUE(s.usable()) << s.message;
     EXPECT_NEAR(s.finalEnergy, eExpected, 1e-9 * std::max(1.0, eExpected)) << s.linearSolver;
@@ -329,16 +330,94 @@ TEST(Solve, TruncatedStepsStillConverge) {
     opt.linearSolver = solve::Options::LinearSolver::Pcg;
     opt.pcgPreconditioner = solve::Options::Preconditioner::BlockJacobi;
     opt.pcgModelTolerance = eta;
+    opt.exactFinish = false;  // the truncated steps alone
     const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
     ASSERT_TRUE(s.usable()) << s.message;
     EXPECT_LT(s.finalEnergy, 1e-12 * s.initialEnergy + 1e-20) << eta;
     EXPECT_EQ(s.linearSolver, "pcg-jacobi") << eta;
+    EXPECT_EQ(s.exactFinishAt, 0) << eta;
   }
   solve::Options bad;
   bad.pcgModelTolerance = 1.0;
   std::string msg;
   EXPECT_FALSE(bad.isValid(&msg));
   EXPECT_NE(msg.find("pcg_model_tolerance"), std::string::npos);
+}
+
+// The exact finish (Options::exactFinish): on the anchored chain (a linear least-squares problem
+// whose minimum the dense normal equations give), block-Jacobi steps truncated at η 0.5 gain less
+// than the loose function tolerance 1e-2 long before the minimum. Without the exact finish that
+// stop ends the solve above the minimum; with it, the stop hands over to exact steps (residual
+// tolerance 1e-12), which reach the minimum; every iteration before the hand-over is reported
+// inexact and none after it. A caller's FinishExactly while the steps are inexact also hands over;
+// once they are exact, it stops the solve.
+TEST(Solve, ExactFinishTakesOverWhenTruncatedStepsStop) {
+  const AnchoredChain c = anchoredChain(60, 7, 5);
+  auto options = [](bool finish) {
+    solve::Options opt;
+    opt.functionTolerance = 1e-2;
+    opt.maxIterations = 500;
+    opt.linearSolver = solve::Options::LinearSolver::Pcg;
+    opt.pcgPreconditioner = solve::Options::Preconditioner::BlockJacobi;
+    opt.pcgTolerance = 1e-12;
+    opt.pcgModelTolerance = 0.5;
+    opt.exactFinish = finish;
+    return opt;
+  };
+  const double tol = 1e-9 * std::max(1.0, c.minEnergy);
+  {
+    solve::Problem pb(c.V);
+    c.addTerms(pb);
+    const solve::Summary s = solve::solveLevenbergMarquardt(pb, options(false));
+    ASSERT_TRUE(s.usable()) << s.message;
+    EXPECT_EQ(s.exactFinishAt, 0);
+    EXPECT_EQ(s.linearSolver, "pcg-jacobi");
+    EXPECT_GT(s.finalEnergy - c.minEnergy, 1e3 * tol)
+        << "the truncated steps should stop above the minimum (" << s.message << ")";
+  }
+  {
+    solve::Problem pb(c.V);
+    c.addTerms(pb);
+    solve::Options opt = options(true);
+    std::vector<std::pair<int, bool>> seen;  // (iteration, inexact) of accepted steps
+    opt.callback = [&](const solve::IterationInfo& it) {
+      if (it.accepted) seen.emplace_back(it.iteration, it.inexact);
+      return solve::Verdict::Continue;
+    };
+    const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
+    ASSERT_TRUE(s.usable()) << s.message;
+    EXPECT_EQ(s.termination, solve::Termination::Converged);
+    EXPECT_GT(s.exactFinishAt, 0);
+    EXPECT_LT(s.exactFinishAt, s.iterations);
+    EXPECT_EQ(s.linearSolver, "pcg");
+    EXPECT_NEAR(s.finalEnergy, c.minEnergy, tol);
+    ASSERT_FALSE(seen.empty());
+    for (const auto& [iteration, inexact] : seen)
+      EXPECT_EQ(inexact, iteration <= s.exactFinishAt) << iteration;
+  }
+  {
+    // The caller hands over at its second accepted step, and stops at the second after that.
+    solve::Problem pb(c.V);
+    c.addTerms(pb);
+    solve::Options opt = options(true);
+    opt.functionTolerance = 0.0;
+    int accepted = 0, finishedAt = -1, exactSteps = 0;
+    opt.callback = [&](const solve::IterationInfo& it) {
+      if (!it.accepted) return solve::Verdict::Continue;
+      ++accepted;
+      if (it.inexact) {
+        if (accepted == 2) finishedAt = it.iteration;
+        return accepted == 2 ? solve::Verdict::FinishExactly : solve::Verdict::Continue;
+      }
+      return ++exactSteps == 2 ? solve::Verdict::FinishExactly : solve::Verdict::Continue;
+    };
+    const solve::Summary s = solve::solveLevenbergMarquardt(pb, opt);
+    ASSERT_TRUE(s.usable()) << s.message;
+    EXPECT_EQ(s.exactFinishAt, finishedAt);
+    EXPECT_EQ(exactSteps, 2);
+    EXPECT_EQ(s.termination, solve::Termination::UserStopped);
+    EXPECT_EQ(s.acceptedSteps, 4);
+  }
 }
 
 // One Gauss-Newton step (μ negligible) on a linear least-squares problem: the energy after it is
@@ -370,12 +449,16 @@ TEST(Solve, TruncatedStepsFollowTheModelTest) {
       EXPECT_NEAR(s.finalEnergy, c.minEnergy, 1e-9 * std::max(1.0, c.minEnergy));
       exactIterations = static_cast<int>(s.pcgIterations);
     }
-    if (eta == 0.5) EXPECT_LT(s.pcgIterations, exactIterations / 2) << "η 0.5 truncates";
+    if (eta == 0.5) {
+      EXPECT_LT(s.pcgIterations, exactIterations / 2) << "η 0.5 truncates";
+    }
     // The test compares with the mean decrease so far, which is the first decrease at the
     // first iteration (ratio 1 > η): never a one-iteration step, and η = 0.01 is stricter.
     EXPECT_GE(s.pcgIterations, 2) << eta;
     if (eta == 0.01) strictIterations = static_cast<int>(s.pcgIterations);
-    if (eta == 0.5) EXPECT_LT(s.pcgIterations, strictIterations) << "η 0.5 against 0.01";
+    if (eta == 0.5) {
+      EXPECT_LT(s.pcgIterations, strictIterations) << "η 0.5 against 0.01";
+    }
     EXPECT_EQ(s.linearSolver, "pcg-jacobi") << eta;
     lastIterations = s.pcgIterations;
     lastEnergy = s.finalEnergy;
