@@ -734,10 +734,14 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   lattice::Web probe = web;
   FigureStall stall(job.solver.stopWhenFiguresStall ? kStallPatience : 0);
   using solve::Verdict;
+  bool wasInexact = true;
   opt.callback = [&](const solve::IterationInfo& it) {
     if (control.progress) control.progress(it, names);
     if (control.cancelled()) return Verdict::Stop;
     if (!it.accepted) return Verdict::Continue;
+    // The solver's own stop test started the exact finish: its steps are watched afresh.
+    if (wasInexact && !it.inexact) stall.restart();
+    wasInexact = it.inexact;
     if (targets.empty() && !stall.enabled()) return Verdict::Continue;
     for (int v = 0; v < probe.V.rows(); ++v)
       probe.V.row(v) << it.x[3 * v], it.x[3 * v + 1], it.x[3 * v + 2];

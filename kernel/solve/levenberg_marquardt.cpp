@@ -618,6 +618,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   Eigen::VectorXd g, delta, xNew;
   Eigen::VectorXd hValues;
   double mu = -1.0, nu = 2.0;
+  double muAccepted = options.initialLambda;  // μ after the last accepted step
   int rejected = 0;
   bool needEvaluate = true;
   s.termination = Termination::MaxIterations;
@@ -685,6 +686,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
     if (std::isfinite(energyNew) && energyNew < energy) {
       const double rho = predicted > 0.0 ? (energy - energyNew) / predicted : 0.5;
       mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+      muAccepted = mu;
       nu = 2.0;
       rejected = 0;
       const double decrease = energy - energyNew;
@@ -729,8 +731,13 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       const bool callerStop = verdict == Verdict::FinishExactly;
       if (why || callerStop) {
         if (!(info.inexact && stepSolver.finishExactly(s))) {
-          s.termination = callerStop ? Termination::UserStopped : Termination::Converged;
-          s.message = callerStop ? "stopped by the caller" : why;
+          // A caller's stop on exact steps ends the solve as the caller's; on inexact steps
+          // whose finish could not start (its analysis failed), as the caller's test.
+          s.termination =
+              callerStop && !info.inexact ? Termination::UserStopped : Termination::Converged;
+          s.message = !callerStop     ? why
+                      : !info.inexact ? "stopped by the caller"
+                                      : "the caller's stop test (the exact finish could not start)";
           break;
         }
         stalled = 0;  // the exact finish starts: its own stall count
@@ -743,15 +750,18 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
       info.termEnergies = energies;
       info.elapsedS = seconds(t0, Clock::now());
       info.inexact = stepSolver.inexact() && options.exactFinish;
-      if (options.callback && options.callback(info) == Verdict::Stop) {
+      const Verdict verdict = options.callback ? options.callback(info) : Verdict::Continue;
+      if (verdict == Verdict::Stop || (verdict == Verdict::FinishExactly && !info.inexact)) {
         s.termination = Termination::UserStopped;
         s.message = "stopped by the caller";
         break;
       }
-      if (++rejected > options.maxRejected) {
+      if (++rejected > options.maxRejected || verdict == Verdict::FinishExactly) {
         if (info.inexact && stepSolver.finishExactly(s)) {
+          // The exact steps start from the damping of the last accepted step, not from the
+          // one the rejections have inflated (by 2^(1+…+maxRejected)).
           rejected = 0;
-          mu = std::max(options.initialLambda, mu / 1024.0);
+          mu = muAccepted;
           nu = 2.0;
           continue;
         }

@@ -18,6 +18,7 @@ add_subdirectory(deform_drag)
 add_subdirectory(evolution)
 add_subdirectory(iges_names)
 add_subdirectory(ceres_peer)
+add_subdirectory(large)
 # README.md's "Using it" block, run as it stands (label cli).
 add_test(NAME readme_commands COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh
                                       ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
