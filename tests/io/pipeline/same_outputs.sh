@@ -10,10 +10,29 @@ rm -rf "$work" && mkdir -p "$work"
 pin=""
 if command -v taskset >/dev/null 2>&1; then pin="taskset -c 0"; fi
 status=0
+# A job's copy in $work whose wall-clock limit cannot bind (references made absolute): a limit
+# that ends the two runs at different iterations makes them differ, and the sanitizer build is
+# some 60 times slower on one CPU (the fig15 evolution took more than its 120 s there).
+unbounded() {  # JOB -> prints the copy's path
+  python3 - "$1" "$work/$(basename "$1")" <<'PY'
+import json, os, sys
+src, dst = sys.argv[1:3]
+j = json.load(open(src))
+here = os.path.dirname(os.path.abspath(src))
+ref = j.get("reference", {})
+for k, v in ref.items():
+    ref[k] = os.path.join(here, v) if isinstance(v, str) else [os.path.join(here, x) for x in v]
+j.setdefault("solver", {})["time_limit_s"] = 36000
+json.dump(j, open(dst, "w"), indent=1)
+print(dst)
+PY
+}
 check() {  # KIND FILE
   name=$(basename "$2" .json)
-  $pin "$hexweb" "$1" "$2" -o "$work/cli-$name" -q
-  $pin "$lib" "$1" "$2" "$work/lib-$name"
+  job=$2
+  if [ "$1" = run ]; then job=$(unbounded "$2"); fi
+  $pin "$hexweb" "$1" "$job" -o "$work/cli-$name" -q
+  $pin "$lib" "$1" "$job" "$work/lib-$name"
   if python3 "$src/tests/io/pipeline/same_outputs.py" "$work/cli-$name" "$work/lib-$name"; then
     echo "same: $1 $name ($(ls "$work/cli-$name" | wc -l) files)"
   else
