@@ -116,6 +116,18 @@ int main(int argc, char** argv) {
         for (const auto& s : rs) solves.push_back(s.solve);
         std::printf("  #V %7d  iterations %3d  solve %.3f s  per iteration %.4f s  wall %.3f s\n",
                     rs.back().vertices, rs.back().iterations, median(solves), tpi, median(wall));
+        // The phase split of that time, per iteration (medians; the analysis once per solve).
+        auto perIteration = [&](double Sample::*phase) {
+          std::vector<double> v;
+          for (const auto& s : rs) v.push_back(s.*phase / std::max(1, s.iterations));
+          return median(v);
+        };
+        std::printf(
+            "           per iteration: update %.4f  evaluate %.4f  assemble %.4f  analyze %.4f  "
+            "factorize %.4f  solve %.4f s\n",
+            perIteration(&Sample::update), perIteration(&Sample::evaluate),
+            perIteration(&Sample::assemble), perIteration(&Sample::analyze),
+            perIteration(&Sample::factorize), perIteration(&Sample::tsolve));
         lx.push_back(std::log(rs.back().vertices));
         ly.push_back(std::log(tpi));
       }

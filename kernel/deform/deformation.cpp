@@ -602,9 +602,11 @@ const char* resultName(nlopt::result r) {
 // (α = 1, ½, ¼, ⅛) is corrected back onto the constraints that are active in the QP or violated
 // (Newton steps of minimal H-norm on c_V = −τ, τ a tiny interior margin: the second-order
 // correction) and accepted when it is feasible and lowers f by the Armijo fraction of αgᵀd.
-// The Levenberg-Marquardt damping μ shrinks after full steps and grows after short or failed
-// ones: the pole directions the energy hardly sees would otherwise give huge steps. It changes
-// the path, not the KKT point. Every iterate is feasible, so the result is the last one.
+// The Levenberg-Marquardt damping μ follows the model's quality: after a full step it shrinks
+// by Nielsen's rule from the ratio of actual to predicted decrease, after a shortened one it
+// grows by the factor the step was too long, after a failed one tenfold: the pole directions
+// the energy hardly sees would otherwise give huge steps. It changes the path, not the KKT
+// point. Every iterate is feasible, so the result is the last one.
 Eigen::VectorXd Deformation::Impl::gaussNewtonSqp(const Eigen::VectorXd& start,
                                                   std::chrono::steady_clock::time_point t0,
                                                   Summary* summary) const {
@@ -728,8 +730,15 @@ Eigen::VectorXd Deformation::Impl::gaussNewtonSqp(const Eigen::VectorXd& start,
         if (mu > muMax) S.termination = "roundoff_limited";
         continue;
       }
-      if (alpha == 1.0) mu = std::max(0.1 * mu, muMin);
-      if (alpha <= 0.25) mu *= 4.0;
+      // Damping after an accepted step. A full one: by how well the model predicted it,
+      // Nielsen's rule on ρ = actual / predicted decrease (μ falls for ρ > ½, by a tenth at
+      // most, and rises for ρ < ½). A shortened one: by the factor it was too long.
+      if (alpha == 1.0) {
+        const double rho = (f - ft) / predicted;
+        mu = std::max(muMin, mu * std::max(0.1, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+      } else {
+        mu = std::min(muMax, std::max(mu, 1e-8) * 2.0 / alpha);
+      }
       u = qp.u;
       const double decrease = f - ft;
       x = xt;
