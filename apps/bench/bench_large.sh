@@ -16,14 +16,16 @@ reps=${BENCH_REPS:-5}
 source "$(dirname "$0")/run_medians.sh"
 job=$src/models/jobs/tower_top_planar_100k.json
 jobs=(default)
-python3 - "$job" "$work/former.json" <<'PY'
+if [[ "${BENCH_FORMER:-0}" == 1 ]]; then
+  jobs+=(former)
+  python3 - "$job" "$work/former.json" <<'PY'
 import json, os, sys
 j = json.load(open(sys.argv[1]))
 j["reference"]["surface"] = os.path.join(os.path.dirname(sys.argv[1]), j["reference"]["surface"])
 j["solver"] = {"pcg_preconditioner": "vertex-decoupled", "pcg_model_tolerance": 0}
 json.dump(j, open(sys.argv[2], "w"))
 PY
-[[ "${BENCH_FORMER:-0}" == 1 ]] && jobs+=(former)
+fi
 echo "machine: $(nproc) cores, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1), load $(cut -d' ' -f1 /proc/loadavg); medians of $reps"
 printf '%-8s %7s %9s %9s %6s %10s %10s %10s %10s  %s\n' solver '#V' 'wall [s]' 'solve [s]' iters \
   m_planar 'm_fair,III' m_prox energy 'Fig. 4'

@@ -750,11 +750,9 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
       targetsReached = !targets.empty() && meetsTargets(all, targets);
       if (targetsReached) return Verdict::Stop;
       if (!stall.push(all)) return Verdict::Continue;
-      // Stalled truncated steps: the solver finishes with exact ones, watched afresh.
-      if (it.inexact) {
-        stall.restart();
-        return Verdict::FinishExactly;
-      }
+      // Stalled truncated steps: the solver finishes with exact ones, watched afresh (the
+      // first exact step restarts the history, above).
+      if (it.inexact) return Verdict::FinishExactly;
       stalled = true;
       return Verdict::Stop;
     }

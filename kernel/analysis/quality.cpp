@@ -123,7 +123,6 @@ double circularityOf(const std::vector<Eigen::Vector3d>& points) {
   if (points.size() < 4) return 0.0;
   // Least-squares plane (PCA) and Pratt's algebraic circle fit [Pra87] of the projections,
   // computed here from the points alone so that the figure checks the optimizer's own fit.
-  const double n = static_cast<double>(points.size());
   const lattice::PcaFit fit = lattice::fitPca(points);
   const Eigen::Vector3d &mean = fit.mean, &e1 = fit.e1, &e2 = fit.e2, &e3 = fit.e3;
   std::vector<Eigen::Vector2d> xi;
