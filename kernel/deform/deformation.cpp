@@ -602,11 +602,12 @@ const char* resultName(nlopt::result r) {
 // (α = 1, ½, ¼, ⅛) is corrected back onto the constraints that are active in the QP or violated
 // (Newton steps of minimal H-norm on c_V = −τ, τ a tiny interior margin: the second-order
 // correction) and accepted when it is feasible and lowers f by the Armijo fraction of αgᵀd.
-// The Levenberg-Marquardt damping μ follows the model's quality: after a full step it shrinks
-// by Nielsen's rule from the ratio of actual to predicted decrease, after a shortened one it
-// grows by the factor the step was too long, after a failed one tenfold: the pole directions
-// the energy hardly sees would otherwise give huge steps. It changes the path, not the KKT
-// point. Every iterate is feasible, so the result is the last one.
+// The Levenberg-Marquardt damping μ follows the model's quality: after a full step Nielsen's
+// rule on the ratio of actual to predicted decrease scales it (down to a tenth when the model
+// was right, up to twice when it was far off), a step shortened to α multiplies it by 2/α, a
+// failed one by 10: the pole directions the energy hardly sees would otherwise give huge
+// steps. It changes the path, not the KKT point. Every iterate is feasible, so the result is
+// the last one.
 Eigen::VectorXd Deformation::Impl::gaussNewtonSqp(const Eigen::VectorXd& start,
                                                   std::chrono::steady_clock::time_point t0,
                                                   Summary* summary) const {
@@ -731,8 +732,11 @@ Eigen::VectorXd Deformation::Impl::gaussNewtonSqp(const Eigen::VectorXd& start,
         continue;
       }
       // Damping after an accepted step. A full one: by how well the model predicted it,
-      // Nielsen's rule on ρ = actual / predicted decrease (μ falls for ρ > ½, by a tenth at
-      // most, and rises for ρ < ½). A shortened one: by the factor it was too long.
+      // Nielsen's rule on ρ = actual / predicted decrease (μ falls for ρ > ½, to a tenth at
+      // most, and rises for ρ < ½, to twice at most). ρ also carries the second-order
+      // correction and a fairing Hessian up to hessianRefresh iterations old. A shortened one
+      // (α < 1): twice the factor it was too long, from at least 1e-8 (μ may have fallen to
+      // muMin).
       if (alpha == 1.0) {
         const double rho = (f - ft) / predicted;
         mu = std::max(muMin, mu * std::max(0.1, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
