@@ -20,8 +20,12 @@ src, dst = sys.argv[1:3]
 j = json.load(open(src))
 here = os.path.dirname(os.path.abspath(src))
 ref = j.get("reference", {})
+# Only the files relative to the job; keywords such as "surface-boundary" stay as they are.
+def absolute(x):
+    p = os.path.join(here, x)
+    return p if os.path.exists(p) else x
 for k, v in ref.items():
-    ref[k] = os.path.join(here, v) if isinstance(v, str) else [os.path.join(here, x) for x in v]
+    ref[k] = absolute(v) if isinstance(v, str) else [absolute(x) for x in v]
 j.setdefault("solver", {})["time_limit_s"] = 36000
 json.dump(j, open(dst, "w"), indent=1)
 print(dst)
