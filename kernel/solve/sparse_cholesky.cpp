@@ -5,7 +5,41 @@
 #include <cstring>
 #include <stdexcept>
 
+// The OpenMP runtime CHOLMOD is built with, if any (weak: no link dependency of our own).
+extern "C" {
+int omp_get_max_active_levels(void) __attribute__((weak));
+void omp_set_max_active_levels(int) __attribute__((weak));
+}
+
 namespace hexweb::solve {
+
+namespace {
+
+// CHOLMOD's supernodal factorization (SuiteSparse 5) opens OpenMP parallel regions, with a fixed
+// thread count, for the small copies of every supernode. Their threads wait actively between
+// regions and take the cores from the BLAS and from our own threads: on 2 cores a
+// factorization took half again as long (Figs. 7/8 to the paper's figures 1.10 s against
+// 0.77 s, measured). Within CHOLMOD's calls OpenMP regions are inactive (one thread, no team);
+// the calling thread's setting is restored afterwards.
+class SerialOpenMp {
+ public:
+  SerialOpenMp() {
+    if (omp_get_max_active_levels && omp_set_max_active_levels) {
+      saved_ = omp_get_max_active_levels();
+      omp_set_max_active_levels(0);
+    }
+  }
+  ~SerialOpenMp() {
+    if (saved_ >= 0) omp_set_max_active_levels(saved_);
+  }
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+}  // namespace
 
 struct SparseCholesky::Impl {
   cholmod_common c;
@@ -48,6 +82,7 @@ bool SparseCholesky::analyze(const Eigen::SparseMatrix<double>& upper) {
   if (!upper.isCompressed()) throw std::invalid_argument("SparseCholesky: matrix not compressed");
   if (impl_->L) cholmod_free_factor(&impl_->L, &impl_->c);
   cholmod_sparse A = impl_->view(upper);
+  const SerialOpenMp serial;
   impl_->L = cholmod_analyze(&A, &impl_->c);
   return impl_->L != nullptr && impl_->c.status >= CHOLMOD_OK;
 }
@@ -55,6 +90,7 @@ bool SparseCholesky::analyze(const Eigen::SparseMatrix<double>& upper) {
 bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& upper) {
   if (!impl_->L) return false;
   cholmod_sparse A = impl_->view(upper);
+  const SerialOpenMp serial;
   cholmod_factorize(&A, impl_->L, &impl_->c);
   return impl_->c.status == CHOLMOD_OK && impl_->L->minor == impl_->L->n;
 }
@@ -68,6 +104,7 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   B.x = const_cast<double*>(b.data());
   B.xtype = CHOLMOD_REAL;
   B.dtype = CHOLMOD_DOUBLE;
+  const SerialOpenMp serial;
   cholmod_dense* X = cholmod_solve(CHOLMOD_A, impl_->L, &B, &impl_->c);
   Eigen::VectorXd x;
   if (X) {

@@ -1,1 +1,2 @@
 hexweb_add_test(test_solve SOURCES solve_test.cpp LIBS hexweb_solve hexweb_terms)
+hexweb_add_test(test_sparse_cholesky SOURCES sparse_cholesky_test.cpp LIBS hexweb_solve)
