@@ -58,6 +58,32 @@ Eigen::MatrixX3d prolongPositions(const Lattice& coarse, const Eigen::MatrixX3d&
   auto coarseAt = [&](int i, int j) {
     return even(i) && even(j) ? coarse.vertex(i / 2, j / 2) : -1;
   };
+  // The coarse web at a coarse lattice point, or, for a point off the coarse lattice (up to two
+  // steps out), its quadratic extrapolation along the lattice lines that reach three coarse
+  // vertices within four steps, averaged over them.
+  auto coarsePoint = [&](IJ p, Eigen::RowVector3d& x) {
+    if (const int c = coarse.vertex(p.i, p.j); c >= 0) {
+      x = coarseV.row(c);
+      return true;
+    }
+    Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+    int count = 0;
+    for (const IJ& e : kRingSteps) {
+      auto at = [&](int s) { return coarse.vertex(p.i + s * e.i, p.j + s * e.j); };
+      for (int s = 1; s <= 2; ++s) {
+        const int a = at(s), b = at(s + 1), c = at(s + 2);
+        if (a < 0 || b < 0 || c < 0) continue;
+        // Lagrange weights at 0 of the nodes s, s+1, s+2.
+        const double wa = s == 1 ? 3.0 : 6.0, wb = s == 1 ? -3.0 : -8.0, wc = s == 1 ? 1.0 : 3.0;
+        sum += wa * coarseV.row(a) + wb * coarseV.row(b) + wc * coarseV.row(c);
+        ++count;
+        break;
+      }
+    }
+    if (count == 0) return false;
+    x = sum / count;
+    return true;
+  };
   for (int v = 0; v < n; ++v) {
     const IJ q = fine.ij(v);
     if (const int c = coarseAt(q.i, q.j); c >= 0) {
@@ -68,11 +94,34 @@ Eigen::MatrixX3d prolongPositions(const Lattice& coarse, const Eigen::MatrixX3d&
     for (int r = 0; r < 3; ++r) {
       const IJ d = kRingSteps[r];
       const int a = coarseAt(q.i + d.i, q.j + d.j), b = coarseAt(q.i - d.i, q.j - d.j);
-      if (a >= 0 && b >= 0) {
-        V.row(v) = 0.5 * (coarseV.row(a) + coarseV.row(b));
-        known[v] = 1;
-        break;
+      if (a < 0 || b < 0) continue;
+      // The edge's ends in coarse coordinates (on a cylinder Lattice::vertex wraps j).
+      const IJ pa{(q.i + d.i) / 2, (q.j + d.j) / 2}, pb{(q.i - d.i) / 2, (q.j - d.j) / 2};
+      // The butterfly rule (Dyn, Levin, Gregory 1990): the edge's end points 1/2, the two
+      // vertices opposite it 1/8, the four beyond the triangles' other edges -1/16. It
+      // reproduces cubic maps of (i, j), so a polyline of new vertices continues smoothly across
+      // the coarse edges instead of bending where two flat coarse triangles meet. Off the
+      // coarse lattice the stencil takes extrapolated points; without them the midpoint.
+      const Eigen::RowVector3d mid = 0.5 * (coarseV.row(a) + coarseV.row(b));
+      Eigen::RowVector3d x = mid;
+      bool complete = true;
+      for (const IJ& e : kRingSteps) {
+        // c = a + e is opposite the edge when c - b = d + e is a lattice step too (a - b = d).
+        const IJ cb{d.i + e.i, d.j + e.j};
+        if (std::find(kRingSteps.begin(), kRingSteps.end(), cb) == kRingSteps.end()) continue;
+        const IJ pc{pa.i + e.i, pa.j + e.j};
+        const IJ w1{pa.i + pc.i - pb.i, pa.j + pc.j - pb.j};  // beyond edge ac
+        const IJ w2{pb.i + pc.i - pa.i, pb.j + pc.j - pa.j};  // beyond edge bc
+        Eigen::RowVector3d xc, x1, x2;
+        if (!coarsePoint(pc, xc) || !coarsePoint(w1, x1) || !coarsePoint(w2, x2)) {
+          complete = false;
+          break;
+        }
+        x += 0.125 * xc - 0.0625 * (x1 + x2);
       }
+      V.row(v) = complete ? x : mid;
+      known[v] = 1;
+      break;
     }
   }
   // Extrapolate outwards: each pass fills the vertices with a filled neighbour and a filled

@@ -20,8 +20,12 @@ Eigen::MatrixX3d restrictPositions(const Lattice& fine, const Eigen::MatrixX3d& 
                                    const Lattice& coarse);
 
 // Prolongation: fine vertices on coarse vertices take their positions, those halfway along a
-// coarse edge its midpoint (so geodesic and planar polylines stay so to first order), the rest
-// (near the border) are extrapolated linearly along lattice lines from filled neighbours.
+// coarse edge the butterfly rule's point (Dyn, Levin, Gregory 1990: 1/2 of the edge's ends,
+// 1/8 of the two vertices opposite, -1/16 of the four beyond; cubic maps of (i, j) are
+// reproduced, so the new polylines do not bend across coarse edges). Stencil points past the
+// coarse border are extrapolated quadratically along lattice lines (quadratic maps are then
+// reproduced up to the border); where that fails, the edge's midpoint. The rest (fine vertices
+// past the coarse lattice) are extrapolated linearly along lattice lines from filled neighbours.
 Eigen::MatrixX3d prolongPositions(const Lattice& coarse, const Eigen::MatrixX3d& coarseV,
                                   const Lattice& fine);
 

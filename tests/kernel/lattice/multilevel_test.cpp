@@ -107,6 +107,15 @@ Eigen::RowVector3d affine(double i, double j) {
                             0.4 * i - 0.25 * j + 0.125);
 }
 
+// The coarse web of a map given in fine lattice coordinates: coarse vertex (i, j) at f(2i, 2j).
+template <class F>
+Eigen::MatrixX3d sampledOnCoarse(const Lattice& coarse, F f) {
+  Eigen::MatrixX3d C(coarse.numVertices(), 3);
+  for (int c = 0; c < coarse.numVertices(); ++c)
+    C.row(c) = f(2.0 * coarse.ij(c).i, 2.0 * coarse.ij(c).j);
+  return C;
+}
+
 }  // namespace
 
 TEST(Multilevel, CoarsenParallelogramKeepsEvenPoints) {
@@ -178,9 +187,7 @@ TEST(Multilevel, ProlongReproducesAffineMapsEverywhere) {
         Lattice::hexagon(8), discLattice(), Lattice::fromPoints(gap)}) {
     const auto coarse = lattice::coarsen(fine);
     ASSERT_TRUE(coarse.has_value());
-    Eigen::MatrixX3d C(coarse->numVertices(), 3);
-    for (int c = 0; c < coarse->numVertices(); ++c)
-      C.row(c) = affine(2.0 * coarse->ij(c).i, 2.0 * coarse->ij(c).j);
+    const Eigen::MatrixX3d C = sampledOnCoarse(*coarse, affine);
     const Eigen::MatrixX3d P = lattice::prolongPositions(*coarse, C, fine);
     ASSERT_EQ(P.rows(), fine.numVertices());
     for (int v = 0; v < fine.numVertices(); ++v) {
@@ -250,13 +257,163 @@ TEST(Multilevel, ProlongNextToAOnePointHoleIsAffine) {
   const auto coarse = lattice::coarsen(fine);
   ASSERT_TRUE(coarse.has_value());
   EXPECT_EQ(ijSet(*coarse), ijSet(Lattice::parallelogram(5, 5)));
-  Eigen::MatrixX3d C(coarse->numVertices(), 3);
-  for (int c = 0; c < coarse->numVertices(); ++c)
-    C.row(c) = affine(2.0 * coarse->ij(c).i, 2.0 * coarse->ij(c).j);
+  const Eigen::MatrixX3d C = sampledOnCoarse(*coarse, affine);
   const Eigen::MatrixX3d P = lattice::prolongPositions(*coarse, C, fine);
   for (int v = 0; v < fine.numVertices(); ++v) {
     const IJ q = fine.ij(v);
     EXPECT_LT((P.row(v) - affine(q.i, q.j)).norm(), 1e-12)
         << "fine vertex (" << q.i << "," << q.j << ")";
   }
+}
+
+namespace {
+
+// A cubic map of the lattice plane into space, in fine lattice coordinates.
+Eigen::RowVector3d cubic(double i, double j) {
+  return {0.3 * i - 0.1 * j + 0.02 * i * i * j - 0.01 * j * j * j,
+          0.2 * j + 0.04 * i * j - 0.003 * i * i * i, 1.0 + 0.05 * i * i - 0.03 * j * j};
+}
+Eigen::RowVector3d quadratic(double i, double j) {
+  return {0.3 * i - 0.1 * j + 0.02 * i * j, 0.2 * j + 0.04 * i * i - 0.01 * j * j,
+          1.0 + 0.05 * i * i - 0.03 * j * j + 0.02 * i * j};
+}
+
+// Lattice steps from v to the nearest vertex missing from L (a border vertex has 1).
+int stepsToOutside(const Lattice& L, int v) {
+  std::vector<IJ> front{L.ij(v)};
+  std::set<std::pair<int, int>> seen{{L.ij(v).i, L.ij(v).j}};
+  for (int k = 1;; ++k) {
+    std::vector<IJ> next;
+    for (const IJ& p : front)
+      for (const IJ& d : kRingSteps) {
+        const IJ q{p.i + d.i, p.j + d.j};
+        if (!seen.insert({q.i, q.j}).second) continue;
+        if (L.vertex(q.i, q.j) < 0) return k;
+        next.push_back(q);
+      }
+    front = std::move(next);
+  }
+}
+
+}  // namespace
+
+// The butterfly rule reproduces cubic polynomials on the regular lattice (Dyn, Levin, Gregory
+// 1990): where its stencil (two coarse rings around the edge) lies in the coarse lattice, the
+// prolongation of a sampled cubic map is that map at the fine vertices.
+TEST(Multilevel, ProlongReproducesCubicMapsInside) {
+  for (const Lattice& fine : {Lattice::hexagon(15), Lattice::parallelogram(21, 19)}) {
+    const auto coarse = lattice::coarsen(fine);
+    ASSERT_TRUE(coarse.has_value());
+    const Eigen::MatrixX3d C = sampledOnCoarse(*coarse, cubic);
+    const Eigen::MatrixX3d P = lattice::prolongPositions(*coarse, C, fine);
+    int checked = 0;
+    for (int v = 0; v < fine.numVertices(); ++v) {
+      if (stepsToOutside(fine, v) <= 5) continue;  // the stencil reaches 5 fine steps out
+      ++checked;
+      const IJ q = fine.ij(v);
+      EXPECT_LT((P.row(v) - cubic(q.i, q.j)).norm(), 1e-11) << q.i << "," << q.j;
+    }
+    EXPECT_GT(checked, 50);
+  }
+}
+
+// Up to the border, where the stencil takes points extrapolated quadratically, a sampled
+// quadratic map is reproduced at every fine vertex of the coarse lattice's triangles (the rest
+// are extrapolated linearly, as before).
+TEST(Multilevel, ProlongReproducesQuadraticMapsUpToTheBorder) {
+  for (const Lattice& fine : {Lattice::hexagon(9), Lattice::parallelogram(13, 11), discLattice(),
+                              Lattice::parallelogram(12, 10)}) {
+    const auto coarse = lattice::coarsen(fine);
+    ASSERT_TRUE(coarse.has_value());
+    const Eigen::MatrixX3d C = sampledOnCoarse(*coarse, quadratic);
+    const Eigen::MatrixX3d P = lattice::prolongPositions(*coarse, C, fine);
+    std::set<std::pair<int, int>> onCoarse;
+    for (const auto& t : coarse->triangles())
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          const IJ p = coarse->ij(t[a]), r = coarse->ij(t[b]);
+          onCoarse.insert({p.i + r.i, p.j + r.j});  // vertices and edge midpoints, fine ij
+        }
+    int checked = 0;
+    for (int v = 0; v < fine.numVertices(); ++v) {
+      const IJ q = fine.ij(v);
+      if (!onCoarse.count({q.i, q.j})) continue;
+      ++checked;
+      EXPECT_LT((P.row(v) - quadratic(q.i, q.j)).norm(), 1e-11) << q.i << "," << q.j;
+    }
+    EXPECT_GT(checked, 30);
+  }
+}
+
+// On a curved surface the polylines of new vertices must not bend where two coarse triangles
+// meet. The oracle is the closed-form surface sampled at the fine vertices: away from the border
+// (4 fine steps) the prolonged web is within 1e-3 edge lengths of it and its geodesic curvature
+// within a quarter of the surface's largest (measured: 0.15; the midpoint rule is off by 0.04 edge
+// lengths, its κg by up to the largest: its polylines of midpoints bend at every coarse edge).
+TEST(Multilevel, ProlongOfACurvedSurfaceKeepsItsGeodesicCurvature) {
+  auto surface = [](double i, double j) {
+    const double x = i + 0.5 * j, y = 0.8660254037844386 * j, R = 12.0;  // edge length 1
+    return Eigen::RowVector3d(R * std::sin(x / R), y, R * std::cos(x / R) + 0.01 * y * y);
+  };
+  for (const Lattice& fine : {discLattice(), Lattice::hexagon(9), Lattice::parallelogram(13, 12)}) {
+    const auto coarse = lattice::coarsen(fine);
+    ASSERT_TRUE(coarse.has_value());
+    const Eigen::MatrixX3d C = sampledOnCoarse(*coarse, surface);
+    Eigen::MatrixX3d S(fine.numVertices(), 3);
+    for (int v = 0; v < fine.numVertices(); ++v) S.row(v) = surface(fine.ij(v).i, fine.ij(v).j);
+    const Eigen::MatrixX3d P = lattice::prolongPositions(*coarse, C, fine);
+    ASSERT_TRUE(P.allFinite());
+    double largest = 0.0;
+    for (int v = 0; v < fine.numVertices(); ++v)
+      if (fine.isInterior(v))
+        for (int r = 1; r <= 3; ++r)
+          largest = std::max(largest, hexweb::analysis::geodesicCurvature(fine, S, v, r));
+    ASSERT_GT(largest, 1e-3);
+    int checked = 0;
+    for (int v = 0; v < fine.numVertices(); ++v) {
+      if (stepsToOutside(fine, v) < 4) continue;
+      ++checked;
+      const IJ q = fine.ij(v);
+      EXPECT_LT((P.row(v) - S.row(v)).norm(), 1e-3) << q.i << "," << q.j;
+      for (int r = 1; r <= 3; ++r)
+        EXPECT_LT(std::abs(hexweb::analysis::geodesicCurvature(fine, P, v, r) -
+                           hexweb::analysis::geodesicCurvature(fine, S, v, r)),
+                  0.25 * largest)
+            << q.i << "," << q.j << " family " << r;
+    }
+    EXPECT_GT(checked, 20);
+  }
+}
+
+// On a cylinder lattice the butterfly stencil wraps around the seam (j periodic): prolongation
+// of a sampled round cylinder matches the sampled surface at the seam as everywhere else.
+TEST(Multilevel, ProlongOnACylinderLatticeWrapsTheStencil) {
+  const int around = 24;
+  const Lattice fine = Lattice::cylinder(around, 13);
+  const auto coarse = lattice::coarsen(fine);
+  ASSERT_TRUE(coarse.has_value());
+  const double R = around / (2.0 * M_PI);  // edge length about 1
+  auto surface = [&](double i, double j) {
+    const double a = 2.0 * M_PI * (j + 0.5 * i) / around;
+    return Eigen::RowVector3d(R * std::cos(a), R * std::sin(a), 0.8660254037844386 * i);
+  };
+  const Eigen::MatrixX3d C = sampledOnCoarse(*coarse, surface);
+  const Eigen::MatrixX3d P = lattice::prolongPositions(*coarse, C, fine);
+  // 15 degrees per fine edge: the midpoint rule would be off by the sagitta, 0.13.
+  double atSeam = 0.0, elsewhere = 0.0;
+  int seam = 0;
+  for (int v = 0; v < fine.numVertices(); ++v) {
+    const IJ q = fine.ij(v);
+    if (q.i < 3 || q.i > 9) continue;  // the stencil stays on the coarse rows
+    const double e = (P.row(v) - surface(q.i, q.j)).norm();
+    EXPECT_LT(e, 0.01) << q.i << "," << q.j;
+    if (q.j <= 1 || q.j >= around - 2) {
+      ++seam;
+      atSeam = std::max(atSeam, e);
+    } else {
+      elsewhere = std::max(elsewhere, e);
+    }
+  }
+  EXPECT_GT(seam, 10);
+  EXPECT_LT(atSeam, elsewhere + 1e-12);
 }
