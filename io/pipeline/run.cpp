@@ -534,9 +534,11 @@ class FigureStall {
 
 // One level of the solve: the job's terms on `web` (its lattice and positions), solved in place.
 // indexScale: see selected(). With `final`, the fitted planes and circles go into web.info and
-// the job's quality targets may stop the solve.
+// the job's quality targets may stop the solve; `coarsest`: the first level of a nested
+// iteration.
 solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale, bool final,
-                          double timeLimitS, int maxIterations, const RunControl& control) {
+                          bool coarsest, double timeLimitS, int maxIterations,
+                          const RunControl& control) {
   const io::JobSpec& job = lj.job;
   const lattice::Lattice& L = web.lattice;
   // The figures the level's checks read (targets, the stopping rule), without the Fig. 4 test.
@@ -722,9 +724,14 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   opt.initialLambda = job.solver.initialLambda;
   opt.pcgTolerance = job.solver.pcgTolerance;
   opt.pcgModelTolerance = job.solver.pcgModelTolerance;
-  opt.pcgPreconditioner = job.solver.pcgPreconditioner == "block-jacobi"
-                              ? solve::Options::Preconditioner::BlockJacobi
-                              : solve::Options::Preconditioner::VertexDecoupled;
+  // Unset: block-Jacobi, except on the coarsest level of a nested iteration. It has 400-1600
+  // vertices (io::levelsFor), so few polylines that the factor without vertex-vertex couplings
+  // is cheap, and its exact steps need fewer iterations than block-Jacobi ones, which may not
+  // converge there (Fig. 10's coarsest level: 0.57 s against 0.36 s, measured).
+  const bool decoupled = job.solver.pcgPreconditioner == "vertex-decoupled" ||
+                         (job.solver.pcgPreconditioner.empty() && coarsest && !final);
+  opt.pcgPreconditioner = decoupled ? solve::Options::Preconditioner::VertexDecoupled
+                                    : solve::Options::Preconditioner::BlockJacobi;
   opt.linearSolver = job.solver.linearSolver == "direct" ? solve::Options::LinearSolver::Direct
                      : job.solver.linearSolver == "pcg"  ? solve::Options::LinearSolver::Pcg
                                                          : solve::Options::LinearSolver::Auto;
@@ -864,7 +871,8 @@ RunResult runJobHere(const LoadedJob& lj, const RunControl& control) {
     const double left = job.solver.timeLimitS - since(tSolve);
     const int iters =
         job.solver.coarseIterations > 0 ? job.solver.coarseIterations : job.solver.maxIterations;
-    const solve::Summary s = solveLevel(lj, level, 1 << k, false, left, iters, control);
+    const bool coarsest = k == static_cast<int>(chain.size()) - 1;
+    const solve::Summary s = solveLevel(lj, level, 1 << k, false, coarsest, left, iters, control);
     coarseNote += (coarseNote.empty() ? "" : ", ") + std::to_string(s.iterations) + " on " +
                   std::to_string(chain[k].numVertices()) + " vertices";
     carried = std::move(level.V);
@@ -872,7 +880,7 @@ RunResult runJobHere(const LoadedJob& lj, const RunControl& control) {
   res.web = res.initial;
   if (carried.rows()) res.web.V = lattice::prolongPositions(chain[1], carried, chain[0]);
   const double left = job.solver.timeLimitS - since(tSolve);
-  res.summary = solveLevel(lj, res.web, 1, true, left, job.solver.maxIterations, control);
+  res.summary = solveLevel(lj, res.web, 1, true, false, left, job.solver.maxIterations, control);
   res.levels = static_cast<int>(chain.size());
   if (!coarseNote.empty()) res.summary.message += " (after coarse levels: " + coarseNote + ")";
   res.cancelled = res.summary.termination == solve::Termination::UserStopped && control.cancelled();
