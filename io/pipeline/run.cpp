@@ -550,8 +550,9 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   // where a target check needs them.
   const analysis::QualityReport start = analysis::measureQuality(web, cheap);
   // The quality targets hold on every level, scaled to what prolongation makes of a coarse
-  // figure: κg doubles (same angles, half the edges), differences of consecutive vertices
-  // halve (the inserted midpoints), distances stay.
+  // figure: max κg about doubles (measured with the butterfly rule: Fig. 7/8's coarse level
+  // ends at 0.022, the fine start has 0.045-0.05 from the fourth ring in; a smooth curve keeps
+  // its κg, a kink's grows), differences of consecutive vertices halve at most, distances stay.
   std::vector<std::pair<std::string, double>> targets = job.solver.targets;
   if (!final)
     for (auto& [name, limit] : targets) {
@@ -724,12 +725,16 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   opt.initialLambda = job.solver.initialLambda;
   opt.pcgTolerance = job.solver.pcgTolerance;
   opt.pcgModelTolerance = job.solver.pcgModelTolerance;
-  // Unset: block-Jacobi, except on the coarsest level of a nested iteration. It has 400-1600
-  // vertices (io::levelsFor), so few polylines that the factor without vertex-vertex couplings
-  // is cheap, and its exact steps need fewer iterations than block-Jacobi ones, which may not
-  // converge there (Fig. 10's coarsest level: 0.57 s against 0.36 s, measured).
+  // Unset: block-Jacobi, except on the coarsest level of a nested iteration when it is small
+  // (with the default levels it has 400-1600 vertices, io::levelsFor): few polylines, so the
+  // factor without vertex-vertex couplings is cheap, and its exact steps need fewer iterations
+  // than block-Jacobi ones, which may not converge there (Fig. 10's coarsest level, 781
+  // vertices: 0.36 s against 0.57 s with block-Jacobi, measured). A larger coarsest level
+  // (explicit solver.levels, a lattice that cannot be coarsened further) keeps block-Jacobi,
+  // which is 6-37 times faster at 5k-20k vertices.
   const bool decoupled = job.solver.pcgPreconditioner == "vertex-decoupled" ||
-                         (job.solver.pcgPreconditioner.empty() && coarsest && !final);
+                         (job.solver.pcgPreconditioner.empty() && coarsest && !final &&
+                          L.numVertices() <= 4 * io::kMinCoarseVertices);
   opt.pcgPreconditioner = decoupled ? solve::Options::Preconditioner::VertexDecoupled
                                     : solve::Options::Preconditioner::BlockJacobi;
   opt.linearSolver = job.solver.linearSolver == "direct" ? solve::Options::LinearSolver::Direct

@@ -18,9 +18,12 @@ namespace {
 // CHOLMOD's supernodal factorization (SuiteSparse 5) opens OpenMP parallel regions, with a fixed
 // thread count, for the small copies of every supernode. Their threads wait actively between
 // regions and take the cores from the BLAS and from our own threads: on 2 cores a
-// factorization took half again as long (Figs. 7/8 to the paper's figures 1.10 s against
-// 0.77 s, measured). Within CHOLMOD's calls OpenMP regions are inactive (one thread, no team);
-// the calling thread's setting is restored afterwards.
+// factorization took half again as long (Fig. 7/8's fine level, 30k variables: 0.46 s against
+// 0.32 s; the row to the paper's figures 1.07 s against 0.80 s, measured). Within CHOLMOD's calls
+// OpenMP regions are inactive (one thread, no team); the calling thread's setting is restored
+// afterwards. Since GCC 11 libgomp keeps max-active-levels per thread (Debian 12: libgomp 12), so
+// solves on TBB or Python worker threads do not race on it; with an older, process-wide one, two
+// threads' save and restore could interleave.
 class SerialOpenMp {
  public:
   SerialOpenMp() {

@@ -2,6 +2,7 @@
 // setting of the calling thread survives its calls.
 #include "kernel/solve/sparse_cholesky.h"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -57,8 +58,12 @@ TEST(SparseCholesky, RejectsAnIndefiniteMatrix) {
 // Within CHOLMOD's calls OpenMP regions are inactive; the caller's max-active-levels is back
 // afterwards (a host application's OpenMP keeps its setting).
 TEST(SparseCholesky, RestoresTheCallersOpenMpSetting) {
-  if (!omp_get_max_active_levels || !omp_set_max_active_levels)
+  if (!omp_get_max_active_levels || !omp_set_max_active_levels) {
+    // The guard would do nothing: only right when no OpenMP runtime is in the process at all.
+    ASSERT_EQ(dlopen("libgomp.so.1", RTLD_NOW | RTLD_NOLOAD), nullptr)
+        << "libgomp is loaded, but the weak OpenMP references did not resolve";
     GTEST_SKIP() << "no OpenMP runtime in the process (CHOLMOD built without OpenMP)";
+  }
   const int before = omp_get_max_active_levels();
   omp_set_max_active_levels(3);
   {
