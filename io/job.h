@@ -118,8 +118,9 @@ struct SolverSpec {
   std::string linearSolver = "auto";  // "auto", "direct" (CHOLMOD) or "pcg" (see solve::Options)
   double pcgTolerance = 1e-3;         // relative residual of the inexact PCG step
   double pcgModelTolerance = 0.01;    // solve::Options::pcgModelTolerance; 0: off
-  // "block-jacobi" or "vertex-decoupled" (solve::Options); unset (""): block-Jacobi, except on
-  // the coarsest level of a nested iteration, which takes vertex-decoupled steps.
+  // "block-jacobi" or "vertex-decoupled" (solve::Options); unset (""): block-Jacobi, which on
+  // the small coarsest level of a nested iteration moves on to vertex-decoupled steps after 100
+  // CG iterations instead of 1000 (io/pipeline/run.cpp).
   std::string pcgPreconditioner;
   // Nested iteration: solve first on levels-1 coarser lattices (every other lattice line, edge
   // doubled each time), carrying each result to the next finer lattice. 1: the job's lattice only;

@@ -46,6 +46,10 @@ namespace hexweb::pipeline {
 
 namespace {
 
+// Block-Jacobi CG iterations before the small coarsest level moves on to vertex-decoupled
+// steps (solveLevel).
+constexpr int kCoarsestJacobiMaxIterations = 100;
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -725,18 +729,21 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   opt.initialLambda = job.solver.initialLambda;
   opt.pcgTolerance = job.solver.pcgTolerance;
   opt.pcgModelTolerance = job.solver.pcgModelTolerance;
-  // Unset: block-Jacobi, except on the coarsest level of a nested iteration when it is small
-  // (with the default levels it has 400-1600 vertices, io::levelsFor): few polylines, so the
-  // factor without vertex-vertex couplings is cheap, and its exact steps need fewer iterations
-  // than block-Jacobi ones, which may not converge there (Fig. 10's coarsest level, 781
-  // vertices: 0.36 s against 0.57 s with block-Jacobi, measured). A larger coarsest level
-  // (explicit solver.levels, a lattice that cannot be coarsened further) keeps block-Jacobi,
-  // which is 6-37 times faster at 5k-20k vertices.
-  const bool decoupled = job.solver.pcgPreconditioner == "vertex-decoupled" ||
-                         (job.solver.pcgPreconditioner.empty() && coarsest && !final &&
-                          L.numVertices() <= 4 * io::kMinCoarseVertices);
-  opt.pcgPreconditioner = decoupled ? solve::Options::Preconditioner::VertexDecoupled
-                                    : solve::Options::Preconditioner::BlockJacobi;
+  // Unset: block-Jacobi; on the coarsest level of a nested iteration, when it is small (with the
+  // default levels it has 400-1600 vertices, io::levelsFor), it moves on to vertex-decoupled
+  // steps after 100 CG iterations instead of 1000. There the factor without vertex-vertex
+  // couplings is cheap (few polylines), and where block-Jacobi PCG converges slowly its steps
+  // cost more than exact ones (Fig. 10's coarsest level, 781 vertices: 0.57 s, 0.33 s of it CG,
+  // against 0.36 s with vertex-decoupled steps, measured). Where it converges fast, it stays
+  // (vertex-decoupled steps throughout made a planar job on the wave surface 1.6 times slower).
+  // A larger coarsest level (explicit solver.levels, a lattice that cannot be coarsened
+  // further) keeps the 1000.
+  opt.pcgPreconditioner = job.solver.pcgPreconditioner == "vertex-decoupled"
+                              ? solve::Options::Preconditioner::VertexDecoupled
+                              : solve::Options::Preconditioner::BlockJacobi;
+  if (job.solver.pcgPreconditioner.empty() && coarsest && !final &&
+      L.numVertices() <= 4 * io::kMinCoarseVertices)
+    opt.pcgJacobiMaxIterations = kCoarsestJacobiMaxIterations;
   opt.linearSolver = job.solver.linearSolver == "direct" ? solve::Options::LinearSolver::Direct
                      : job.solver.linearSolver == "pcg"  ? solve::Options::LinearSolver::Pcg
                                                          : solve::Options::LinearSolver::Auto;

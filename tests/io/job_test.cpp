@@ -113,8 +113,9 @@ TEST_F(JobTest, MinimalJobGetsTheDocumentedDefaults) {
   EXPECT_EQ(job.solver.maxIterations, solverDefaults.maxIterations);
   EXPECT_EQ(job.solver.timeLimitS, solverDefaults.timeLimitS);
   EXPECT_EQ(job.solver.functionTolerance, solverDefaults.functionTolerance);
-  // io/README.md: block-Jacobi PCG (unset: vertex-decoupled on the coarsest level of a nested
-  // iteration) with truncated steps (η 0.01) and the exact finish.
+  // io/README.md: block-Jacobi PCG (unset: on the small coarsest level of a nested iteration
+  // it moves on to vertex-decoupled after 100 CG iterations) with truncated steps (η 0.01) and
+  // the exact finish.
   EXPECT_EQ(job.solver.pcgPreconditioner, "");
   EXPECT_EQ(job.solver.pcgModelTolerance, 0.01);
   EXPECT_FALSE(job.exportSpec.step);
