@@ -649,7 +649,13 @@ solve::Summary solveLevel(const LoadedJob& lj, lattice::Web& web, int indexScale
   if (job.proximity.enabled) {
     std::unique_ptr<solve::Term> term;
     if (job.proximity.mode == "web-to-reference") {
-      term = std::make_unique<terms::ProximityWebToReferenceTerm>(*lj.surface, allVertices);
+      auto t = std::make_unique<terms::ProximityWebToReferenceTerm>(*lj.surface, allVertices);
+      // Its blocks are the vertices in order: the per-iteration checks take the proximity
+      // figure from its closest points where the vertex has not moved since (after an accepted
+      // step the solver updates the terms, then asks the checks).
+      qreq.knownAt = &t->updatedAt();
+      qreq.knownDistance = &t->distances();
+      term = std::move(t);
     } else {
       const int n = job.proximity.samples > 0 ? job.proximity.samples : 2 * L.numVertices();
       term = std::make_unique<terms::CurveOnWebTerm>(F, lj.surface->sampleUniform(n), "proximity");

@@ -309,8 +309,13 @@ QualityReport measureQuality(const lattice::Web& web, const QualityRequest& requ
     for (Eigen::Index v = 0; v < SV.rows(); ++v) pts.push_back(SV.row(v).transpose());
     q.proximity.overall = maxDistanceToWeb(pts);
   } else if (request.surface) {
+    const bool known = request.knownAt && request.knownDistance &&
+                       request.knownAt->size() == static_cast<size_t>(q.numVertices) &&
+                       request.knownDistance->size() == static_cast<size_t>(q.numVertices);
     q.proximity.overall = maxOver(static_cast<size_t>(q.numVertices), [&](size_t v) {
-      return request.surface->closest(V.row(static_cast<Eigen::Index>(v)).transpose()).distance;
+      const Eigen::Vector3d p = V.row(static_cast<Eigen::Index>(v)).transpose();
+      if (known && (*request.knownAt)[v] == p) return (*request.knownDistance)[v];
+      return request.surface->closest(p).distance;
     });
   }
 

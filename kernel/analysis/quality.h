@@ -91,6 +91,11 @@ struct QualityRequest {
   // the web's vertices to the reference.
   bool proximityReferenceToWeb = false;
   int proximitySamples = 20000;
+  // Closest points the caller has already found (a closest-point term's last update, the
+  // solver's per-iteration checks): per vertex, the position they were found for and its
+  // distance to `surface`. A vertex whose position differs is measured afresh.
+  const std::vector<Eigen::Vector3d>* knownAt = nullptr;
+  const std::vector<double>* knownDistance = nullptr;
   // The Fig. 4 triviality test: tolerance of the verdict etc.; off where only the figures are
   // needed (the solver's per-iteration checks).
   planar::TrivialityOptions triviality;

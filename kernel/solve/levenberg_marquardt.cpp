@@ -11,11 +11,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "kernel/solve/sparse_cholesky.h"
+#include "kernel/solve/symmetric_product.h"
 
 namespace hexweb::solve {
 
@@ -214,6 +216,41 @@ class NormalEquations {
   std::vector<TermBuffers> buffers_;
 };
 
+// Vector passes of the conjugate gradients: entries per task, and blocks per task of the
+// block-Jacobi preconditioner. Fixed, so that the sums' order does not depend on the threads.
+constexpr int kVectorGrain = 8192;
+constexpr int kBlockGrain = 2048;
+
+// Σ f(i) over [0, n), on the threads, in a fixed order.
+template <typename F>
+double parallelSum(int n, const F& f) {
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, n, kVectorGrain), 0.0,
+      [&](const tbb::blocked_range<int>& rg, double acc) {
+        for (int i = rg.begin(); i < rg.end(); ++i) acc += f(i);
+        return acc;
+      },
+      std::plus<double>(), tbb::simple_partitioner());
+}
+
+// f(i, a, b) over [0, n), adding to two sums; on the threads, in a fixed order.
+struct Sums2 {
+  double a = 0.0, b = 0.0;
+};
+template <typename F>
+Sums2 parallelSums2(int n, const F& f) {
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, n, kVectorGrain), Sums2{},
+      [&](const tbb::blocked_range<int>& rg, Sums2 acc) {
+        for (int i = rg.begin(); i < rg.end(); ++i) f(i, acc.a, acc.b);
+        return acc;
+      },
+      [](Sums2 u, Sums2 v) {
+        return Sums2{u.a + v.a, u.b + v.b};
+      },
+      tbb::simple_partitioner());
+}
+
 // Solves (H + μD)δ = -g, by one of three methods that the solve escalates through:
 //  - Jacobi: conjugate gradients preconditioned by the block diagonal of H + μD (a vertex's
 //    3×3 block, an auxiliary block such as a plane's (n, u) whole): O(#V) to set up, so an
@@ -235,6 +272,7 @@ class StepSolver {
              const std::vector<std::pair<int, int>>& auxBlocks, Method method, double tolerance,
              double modelTolerance, int maxIterations, int jacobiMaxIterations)
       : H_(H),
+        product_(H),
         nv_(numVertexVars),
         method_(method),
         tolerance_(tolerance),
@@ -415,82 +453,111 @@ class StepSolver {
   }
 
   bool analyzeDecoupled() {
-    // Pattern of the preconditioner: H without entries between two different vertices.
-    std::vector<Eigen::Triplet<double>> trip;
+    // Pattern of the preconditioner: H without entries between two different vertices, column
+    // by column (H's columns are sorted, so are P's).
+    const int n = static_cast<int>(H_.cols());
+    const int* outer = H_.outerIndexPtr();
+    const int* inner = H_.innerIndexPtr();
     keep_.clear();
-    for (int c = 0; c < H_.outerSize(); ++c)
-      for (int k = H_.outerIndexPtr()[c]; k < H_.outerIndexPtr()[c + 1]; ++k) {
-        const int r = H_.innerIndexPtr()[k];
+    std::vector<int> start(n + 1, 0);
+    for (int c = 0; c < n; ++c) {
+      for (int k = outer[c]; k < outer[c + 1]; ++k) {
+        const int r = inner[k];
         if (r < nv_ && c < nv_ && r / 3 != c / 3) continue;
         keep_.push_back(k);
-        trip.emplace_back(r, c, 0.0);
       }
-    P_.resize(H_.rows(), H_.cols());
-    P_.setFromTriplets(trip.begin(), trip.end());
-    P_.makeCompressed();
+      start[c + 1] = static_cast<int>(keep_.size());
+    }
+    P_.resize(n, n);
+    P_.resizeNonZeros(static_cast<Eigen::Index>(keep_.size()));
+    std::copy(start.begin(), start.end(), P_.outerIndexPtr());
+    for (size_t k = 0; k < keep_.size(); ++k) P_.innerIndexPtr()[k] = inner[keep_[k]];
+    std::fill(P_.valuePtr(), P_.valuePtr() + keep_.size(), 0.0);
     return precond_.analyze(P_);
   }
 
-  // z = M⁻¹ r for the current preconditioner. False on a failed solve.
-  bool precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  // z = M⁻¹ r for the current preconditioner; rz = rᵀz. False on a failed solve.
+  bool precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, double& rz) {
     if (method_ == Method::Decoupled) {
       z = precond_.solve(r);
-      return z.size() == r.size();
+      if (z.size() != r.size()) return false;
+      rz = parallelSum(static_cast<int>(r.size()), [&](int i) { return r[i] * z[i]; });
+      return true;
     }
     z.resize(r.size());
-    tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(blocks_.size()), 2048),
-                      [&](const tbb::blocked_range<int>& rg) {
-                        for (int k = rg.begin(); k < rg.end(); ++k) {
-                          const auto [first, m] = blocks_[k];
-                          const double* inv = &inverse_[blockStart_[k]];
-                          for (int i = 0; i < m; ++i) {
-                            double acc = 0.0;
-                            for (int j = 0; j < m; ++j) acc += inv[i * m + j] * r[first + j];
-                            z[first + i] = acc;
-                          }
-                        }
-                      });
+    rz = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<int>(0, static_cast<int>(blocks_.size()), kBlockGrain), 0.0,
+        [&](const tbb::blocked_range<int>& rg, double acc) {
+          for (int k = rg.begin(); k < rg.end(); ++k) {
+            const auto [first, m] = blocks_[k];
+            const double* inv = &inverse_[blockStart_[k]];
+            for (int i = 0; i < m; ++i) {
+              double zi = 0.0;
+              for (int j = 0; j < m; ++j) zi += inv[i * m + j] * r[first + j];
+              z[first + i] = zi;
+              acc += r[first + i] * zi;
+            }
+          }
+          return acc;
+        },
+        std::plus<double>(), tbb::simple_partitioner());
     return true;
   }
 
+  // Preconditioned conjugate gradients on the threads: the product by the SymmetricProduct, the
+  // vector updates and their dot products fused into one pass each, every sum in a fixed order
+  // (the same steps on any number of threads).
   bool conjugateGradients(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
                           Eigen::VectorXd& x, Summary& s) {
-    const double bnorm = b.norm();
-    x.setZero(b.size());
+    const int n = static_cast<int>(b.size());
+    const double bnorm = std::sqrt(parallelSum(n, [&](int i) { return b[i] * b[i]; }));
+    x.setZero(n);
     if (bnorm == 0.0) return true;
+    product_.setMatrix(A);
     Eigen::VectorXd r = b, z;
-    if (!precondition(r, z)) return false;
-    Eigen::VectorXd p = z, Ap(b.size());
-    double rz = r.dot(z);
+    double rz = 0.0;
+    if (!precondition(r, z, rz)) return false;
+    Eigen::VectorXd p = z, Ap(n);
     const int cap = method_ == Method::Jacobi ? jacobiMaxIterations_ : maxIterations_;
+    const bool modelTest = modelTolerance_ > 0.0;
     double q0 = 0.0;  // the quadratic model ½xᵀAx - bᵀx at the previous iterate
     for (int it = 1; it <= cap; ++it) {
-      Ap.noalias() = A.selfadjointView<Eigen::Upper>() * p;
-      const double pAp = p.dot(Ap);
+      product_.apply(p, Ap);
+      const double pAp = parallelSum(n, [&](int i) { return p[i] * Ap[i]; });
       if (!(pAp > 0.0)) return false;
       const double alpha = rz / pAp;
-      x += alpha * p;
-      r -= alpha * Ap;
+      // x += αp, r -= αAp; with them ‖r‖² and, for the model test, xᵀ(r + b).
+      const Sums2 sums = parallelSums2(n, [&](int i, double& rr, double& xrb) {
+        x[i] += alpha * p[i];
+        r[i] -= alpha * Ap[i];
+        rr += r[i] * r[i];
+        if (modelTest) xrb += x[i] * (r[i] + b[i]);
+      });
       ++s.pcgIterations;
-      if (r.norm() <= tolerance_ * bnorm) return x.allFinite();
+      if (std::sqrt(sums.a) <= tolerance_ * bnorm) return x.allFinite();
       // Nash and Sofer's truncated-Newton test (Ceres' LM uses it with η = 0.1): stop when
       // this iteration's decrease of the model is below η times the mean decrease so far,
       // it·(q_it - q_it-1)/q_it < η. A test on the model, so it means the same under any
       // preconditioner, unlike a residual tolerance. q = -½xᵀ(r + b) holds for any x.
-      if (modelTolerance_ > 0.0) {
-        const double q1 = -0.5 * x.dot(r + b);
+      if (modelTest) {
+        const double q1 = -0.5 * sums.b;
         if (q1 < 0.0 && it * (q1 - q0) / q1 < modelTolerance_) return x.allFinite();
         q0 = q1;
       }
-      if (!precondition(r, z)) return false;
-      const double rzNew = r.dot(z);
-      p = z + (rzNew / rz) * p;
+      double rzNew = 0.0;
+      if (!precondition(r, z, rzNew)) return false;
+      const double beta = rzNew / rz;
+      tbb::parallel_for(tbb::blocked_range<int>(0, n, kVectorGrain),
+                        [&](const tbb::blocked_range<int>& rg) {
+                          for (int i = rg.begin(); i < rg.end(); ++i) p[i] = z[i] + beta * p[i];
+                        });
       rz = rzNew;
     }
     return false;
   }
 
   const Eigen::SparseMatrix<double>& H_;
+  SymmetricProduct product_;  // H's pattern
   int nv_;
   Method method_;
   double tolerance_, modelTolerance_;
@@ -600,6 +667,12 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   }
   s.factorNonZeros = stepSolver.factorNonZeros();
   lap(s.timeAnalyze);
+  // The exact finish times its analysis itself (timeAnalyze): the next lap starts after it.
+  auto finishExactly = [&]() {
+    const bool ok = stepSolver.finishExactly(s);
+    tick = Clock::now();
+    return ok;
+  };
 
   std::vector<double> energies = problem.termEnergies(x);
   double energy = total(energies);
@@ -730,7 +803,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
                             : nullptr;
       const bool callerStop = verdict == Verdict::FinishExactly;
       if (why || callerStop) {
-        if (!(info.inexact && stepSolver.finishExactly(s))) {
+        if (!(info.inexact && finishExactly())) {
           // A caller's stop on exact steps ends the solve as the caller's; on inexact steps
           // whose finish could not start (its analysis failed), as the caller's test.
           s.termination =
@@ -757,7 +830,7 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
         break;
       }
       if (++rejected > options.maxRejected || verdict == Verdict::FinishExactly) {
-        if (info.inexact && stepSolver.finishExactly(s)) {
+        if (info.inexact && finishExactly()) {
           // The exact steps start from the damping of the last accepted step, not from the
           // one the rejections have inflated (by 2^(1+…+maxRejected)).
           rejected = 0;

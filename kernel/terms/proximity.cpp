@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -15,6 +16,9 @@ ProximityWebToReferenceTerm::ProximityWebToReferenceTerm(const reference::Surfac
   for (int v : vertices) addBlock(1, {3 * v, 3 * v + 1, 3 * v + 2});
   foot_.assign(vertices.size(), Eigen::Vector3d::Zero());
   normal_.assign(vertices.size(), Eigen::Vector3d::UnitZ());
+  // NaN until the first update: no position matches.
+  at_.assign(vertices.size(), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  distance_.assign(vertices.size(), 0.0);
 }
 
 void ProximityWebToReferenceTerm::update(const double* x) {
@@ -24,6 +28,8 @@ void ProximityWebToReferenceTerm::update(const double* x) {
       const Eigen::Vector3d p(x[c[0]], x[c[1]], x[c[2]]);
       const reference::ClosestPoint cp = surface_.closest(p);
       foot_[b] = cp.point;
+      at_[b] = p;
+      distance_[b] = cp.distance;
       // The gradient of the distance is the unit direction from the foot point; it agrees
       // with the surface normal inside a face and stays right at edges and the border. The
       // sign follows the normal, so the residual is a signed distance.

@@ -21,10 +21,14 @@ class ProximityWebToReferenceTerm : public solve::Term {
   std::string name() const override { return "proximity"; }
   void evaluateBlock(int b, const double* x, double* r, double* J) const override;
   void update(const double* x) override;
+  // Of the last update(), per block: the vertex's position and its distance to the surface.
+  const std::vector<Eigen::Vector3d>& updatedAt() const { return at_; }
+  const std::vector<double>& distances() const { return distance_; }
 
  private:
   const reference::Surface& surface_;
-  std::vector<Eigen::Vector3d> foot_, normal_;  // per block
+  std::vector<Eigen::Vector3d> foot_, normal_, at_;  // per block
+  std::vector<double> distance_;
 };
 
 // The paper's f_bdry, ∫ dist(x, Ψ)² over the boundary curve, for a web reaching past the curve,

@@ -127,6 +127,32 @@ TEST(Quality, ProximityReferenceToWebReportsTheFarCorner) {
   EXPECT_NEAR(*analysis::measureQuality(web, req).proximity.overall, 0.25, 1e-12);
 }
 
+// The proximity figure (vertices to the reference) takes the caller's closest points where a
+// vertex is where they were found, and measures a vertex that moved. The known distances here
+// are made up (not the true ones), so that the test sees which were used.
+TEST(Quality, ProximityTakesKnownDistancesOnlyWhereTheVertexIsUnmoved) {
+  lattice::Web web = squareWeb();
+  const reference::Surface S = rectangle(-1.0, -1.0, 11.0, 11.0, 0.0);  // the web lies on it
+  analysis::QualityRequest req;
+  req.surface = &S;
+  std::vector<Eigen::Vector3d> at;
+  std::vector<double> known;
+  for (int v = 0; v < web.lattice.numVertices(); ++v) {
+    at.push_back(web.V.row(v).transpose());
+    known.push_back(0.001 * (v % 5));
+  }
+  req.knownAt = &at;
+  req.knownDistance = &known;
+  EXPECT_DOUBLE_EQ(*analysis::measureQuality(web, req).proximity.overall, 0.004);
+  // Vertex 7 lifted by 0.5 after its closest point was found: measured afresh, 0.5.
+  web.V(7, 2) = 0.5;
+  EXPECT_NEAR(*analysis::measureQuality(web, req).proximity.overall, 0.5, 1e-12);
+  // Known distances of another length (another web): not used at all, all measured.
+  known.pop_back();
+  web.V(7, 2) = 0.0;
+  EXPECT_NEAR(*analysis::measureQuality(web, req).proximity.overall, 0.0, 1e-12);
+}
+
 TEST(Quality, BoundaryCurvesUseTheirOwnRims) {
   const int rows = 7;
   const lattice::Web web = cylinderWeb(24, rows, 5.0, 1.0);

@@ -1,2 +1,3 @@
 hexweb_add_test(test_solve SOURCES solve_test.cpp LIBS hexweb_solve hexweb_terms)
 hexweb_add_test(test_sparse_cholesky SOURCES sparse_cholesky_test.cpp LIBS hexweb_solve)
+hexweb_add_test(test_symmetric_product SOURCES symmetric_product_test.cpp LIBS hexweb_solve)

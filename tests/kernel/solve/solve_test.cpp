@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <Eigen/Dense>
 #include <random>
@@ -205,6 +206,33 @@ TEST(Solve, PlanarizesNoisyPolylines) {
   EXPECT_LT(s.finalEnergy, 1e-12 * s.initialEnergy + 1e-20);
   EXPECT_EQ(s.termNames.size(), 1u);
   EXPECT_GT(s.timeFactorize, 0.0);
+}
+
+// The solve takes the same steps on one thread and on two: PCG's product and its sums are
+// taken in a fixed order (kernel/solve/symmetric_product, the fused vector passes). A sheet of
+// 10000 vertices, so that the vector passes split into several tasks.
+TEST(Solve, SameStepsOnAnyNumberOfThreads) {
+  const auto L = lattice::Lattice::parallelogram(100, 100);
+  Eigen::VectorXd x[2];
+  int iterations[2] = {0, 0}, cg[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    tbb::task_arena(k + 1).execute([&] {
+      auto problem = planarSheetProblem(L, 11);
+      solve::Options opt;
+      opt.maxIterations = 6;
+      const solve::Summary s = solve::solveLevenbergMarquardt(*problem, opt);
+      ASSERT_TRUE(s.usable()) << s.message;
+      x[k] = problem->x();
+      iterations[k] = s.iterations;
+      cg[k] = s.pcgIterations;
+    });
+  }
+  ASSERT_GT(x[0].size(), 3 * 8192);
+  EXPECT_EQ(iterations[0], iterations[1]);
+  EXPECT_EQ(cg[0], cg[1]);
+  EXPECT_GT(cg[0], 0);
+  ASSERT_EQ(x[0].size(), x[1].size());
+  for (Eigen::Index i = 0; i < x[0].size(); ++i) ASSERT_EQ(x[0][i], x[1][i]) << "variable " << i;
 }
 
 // Points exactly in the plane z = 0 (fixed by anchors) and a plane variable started at the

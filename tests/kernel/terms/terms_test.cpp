@@ -315,6 +315,8 @@ TEST(Terms, ProximityWebToReferenceValues) {
   V << 1.0, 0.5, 0.5, 1.5, 1.0, -0.25, 3.0, 1.0, 1.0;
   solve::Problem pb(V);
   terms::ProximityWebToReferenceTerm t(S, {0, 1, 2});
+  // Before any update no position is one the closest points were found for (NaN).
+  for (const auto& p : t.updatedAt()) EXPECT_FALSE(p == p);
   t.update(pb.x().data());
   const double want[3] = {0.5, -0.25, std::sqrt(2.0)};
   for (int b = 0; b < 3; ++b) {
@@ -322,6 +324,9 @@ TEST(Terms, ProximityWebToReferenceValues) {
     t.evaluateBlock(b, pb.x().data(), &r, J);
     EXPECT_NEAR(r, want[b], 1e-12) << "vertex " << b;
     EXPECT_NEAR(Eigen::Vector3d(J[0], J[1], J[2]).norm(), 1.0, 1e-12);
+    // What the quality figures may take from the update: the position and |distance|.
+    EXPECT_EQ(t.updatedAt()[b], Eigen::Vector3d(V.row(b).transpose())) << "vertex " << b;
+    EXPECT_NEAR(t.distances()[b], std::abs(want[b]), 1e-12) << "vertex " << b;
   }
   // The third vertex's direction is from the foot (2, 1, 0) towards it: (1, 0, 1)/√2.
   double r, J[3];
