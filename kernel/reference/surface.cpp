@@ -161,10 +161,12 @@ Eigen::Vector3d Surface::Impl::meshNormal(const ClosestPoint& c) const {
 namespace {
 
 // min |S(u,v) - p|^2 over the parameter box by Gauss-Newton with an active set on the box
-// bounds: the closest point on the border of a face, where no normal projection exists and
-// OCCT's locate-extremum does not converge. Returns false if it does not converge.
+// bounds (also the closest point on the border of a face, where no normal projection exists and
+// OCCT's locate-extremum does not converge), from (u, v). Returns false on a singular metric;
+// `converged` (if given) is false when 50 iterations did not converge (u, v: the best so far).
 bool minimizeInBox(const GeomAdaptor_Surface& S, const gp_Pnt& p, double u0, double u1, double v0,
-                   double v1, double& u, double& v) {
+                   double v1, double& u, double& v, bool* converged = nullptr) {
+  if (converged) *converged = true;
   auto dist2 = [&](double a, double b) { return S.Value(a, b).SquareDistance(p); };
   double d2 = dist2(u, v);
   const double tolU = 1e-12 * (u1 - u0 + 1.0), tolV = 1e-12 * (v1 - v0 + 1.0);
@@ -206,6 +208,7 @@ bool minimizeInBox(const GeomAdaptor_Surface& S, const gp_Pnt& p, double u0, dou
     d2 = nd2;
     if (small) return true;
   }
+  if (converged) *converged = false;
   return true;
 }
 
@@ -241,8 +244,18 @@ void Surface::Impl::refine(const Eigen::Vector3d& p, ClosestPoint& c) const {
     }
     return true;
   };
-  // Interior: OCCT's Newton on the normal-projection condition, from the mesh guess. It can
-  // land on a farther extremum, so the box minimizer below gets the last word if it is closer.
+  // The box minimizer from the mesh guess: the mesh lies within `deflection` of the surface, so
+  // the guess is next to the foot point and the descent converges in a few steps (Gauss-Newton
+  // converges the faster the nearer p is). Where it does not converge or lands farther than the
+  // mesh allows, OCCT's Newton on the normal-projection condition from the mesh guess, and the
+  // box minimizer from there gets the last word if it is closer (it can land on a farther
+  // extremum). The box minimizer alone is about 30% faster per closest point (the update of an
+  // 80k-vertex web's proximity term: 0.17 -> 0.12 s on 2 cores, measured).
+  double bu = uStart, bv = vStart;
+  bool converged = false;
+  if (minimizeInBox(adaptor, gp, f.u0, f.u1, f.v0, f.v1, bu, bv, &converged) && converged &&
+      accept(bu, bv))
+    return;
   Extrema_GenLocateExtPS ext(adaptor);
   ext.Perform(gp, uStart, vStart, /*isDistanceCriteria=*/Standard_False);
   double nu = 0, nv = 0;
@@ -251,7 +264,8 @@ void Surface::Impl::refine(const Eigen::Vector3d& p, ClosestPoint& c) const {
     ext.Point().Parameter(nu, nv);
     found = accept(nu, nv);
   }
-  double bu = found ? nu : uStart, bv = found ? nv : vStart;
+  bu = found ? nu : uStart;
+  bv = found ? nv : vStart;
   if (minimizeInBox(adaptor, gp, f.u0, f.u1, f.v0, f.v1, bu, bv)) {
     const double db = adaptor.Value(bu, bv).Distance(gp);
     if (!found || db < c.distance - 1e-12 * diagonal) accept(bu, bv);

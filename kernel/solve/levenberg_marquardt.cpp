@@ -218,8 +218,8 @@ class NormalEquations {
 
 // Vector passes of the conjugate gradients: entries per task, and blocks per task of the
 // block-Jacobi preconditioner. Fixed, so that the sums' order does not depend on the threads.
-constexpr int kVectorGrain = 8192;
-constexpr int kBlockGrain = 2048;
+constexpr int kVectorGrain = 32768;
+constexpr int kBlockGrain = 8192;
 
 // Σ f(i) over [0, n), on the threads, in a fixed order.
 template <typename F>

@@ -210,9 +210,9 @@ TEST(Solve, PlanarizesNoisyPolylines) {
 
 // The solve takes the same steps on one thread and on two: PCG's product and its sums are
 // taken in a fixed order (kernel/solve/symmetric_product, the fused vector passes). A sheet of
-// 10000 vertices, so that the vector passes split into several tasks.
+// 22500 vertices, so that the vector passes split into several tasks (of 32768 entries).
 TEST(Solve, SameStepsOnAnyNumberOfThreads) {
-  const auto L = lattice::Lattice::parallelogram(100, 100);
+  const auto L = lattice::Lattice::parallelogram(150, 150);
   Eigen::VectorXd x[2];
   int iterations[2] = {0, 0}, cg[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
@@ -227,7 +227,7 @@ TEST(Solve, SameStepsOnAnyNumberOfThreads) {
       cg[k] = s.pcgIterations;
     });
   }
-  ASSERT_GT(x[0].size(), 3 * 8192);
+  ASSERT_GT(x[0].size(), 2 * 32768);
   EXPECT_EQ(iterations[0], iterations[1]);
   EXPECT_EQ(cg[0], cg[1]);
   EXPECT_GT(cg[0], 0);
