@@ -249,8 +249,10 @@ void Surface::Impl::refine(const Eigen::Vector3d& p, ClosestPoint& c) const {
   // converges the faster the nearer p is). Where it does not converge or lands farther than the
   // mesh allows, OCCT's Newton on the normal-projection condition from the mesh guess, and the
   // box minimizer from there gets the last word if it is closer (it can land on a farther
-  // extremum). The box minimizer alone is about 30% faster per closest point (the update of an
-  // 80k-vertex web's proximity term: 0.17 -> 0.12 s on 2 cores, measured).
+  // extremum). The box minimizer alone takes about 30% less time per closest point (the update
+  // of an 80k-vertex web's proximity term: 0.17 -> 0.12 s on 2 cores, measured). Where the mesh
+  // guess lies in another basin than OCCT's Newton would reach, the result may differ from the
+  // former order's, by at most the 2·deflection the acceptance allows.
   double bu = uStart, bv = vStart;
   bool converged = false;
   if (minimizeInBox(adaptor, gp, f.u0, f.u1, f.v0, f.v1, bu, bv, &converged) && converged &&

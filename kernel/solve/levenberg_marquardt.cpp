@@ -667,8 +667,10 @@ Summary solveLevenbergMarquardt(Problem& problem, const Options& options) {
   }
   s.factorNonZeros = stepSolver.factorNonZeros();
   lap(s.timeAnalyze);
-  // The exact finish times its analysis itself (timeAnalyze): the next lap starts after it.
+  // The exact finish times its analysis itself (timeAnalyze): the time before it (the caller's
+  // checks) is the evaluation's, the next lap starts after it.
   auto finishExactly = [&]() {
+    lap(s.timeEvaluate);
     const bool ok = stepSolver.finishExactly(s);
     tick = Clock::now();
     return ok;

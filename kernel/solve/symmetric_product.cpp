@@ -15,6 +15,7 @@ SymmetricProduct::SymmetricProduct(const Eigen::SparseMatrix<double>& upper, lon
   const int n = static_cast<int>(upper.cols());
   const int* outer = upper.outerIndexPtr();
   const int* inner = upper.innerIndexPtr();
+  nonZeros_ = upper.nonZeros();
   wideIndex_.assign(n, -1);
   serial_ = upper.nonZeros() < serialEntries;
   for (int c = 0; c < n && !serial_; ++c)
@@ -79,8 +80,9 @@ SymmetricProduct::SymmetricProduct(const Eigen::SparseMatrix<double>& upper, lon
 }
 
 void SymmetricProduct::setMatrix(const Eigen::SparseMatrix<double>& upper) {
-  if (upper.cols() != static_cast<Eigen::Index>(wideIndex_.size()))
-    throw std::invalid_argument("SymmetricProduct: a matrix of another size");
+  if (upper.cols() != static_cast<Eigen::Index>(wideIndex_.size()) ||
+      upper.nonZeros() != nonZeros_ || !upper.isCompressed())
+    throw std::invalid_argument("SymmetricProduct: a matrix of another pattern");
   A_ = &upper;
   const double* val = upper.valuePtr();
   const long m = static_cast<long>(wideValues_.size());
@@ -91,6 +93,7 @@ void SymmetricProduct::setMatrix(const Eigen::SparseMatrix<double>& upper) {
 
 void SymmetricProduct::apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) {
   if (!A_) throw std::logic_error("SymmetricProduct: apply() before setMatrix()");
+  if (&x == &y) throw std::invalid_argument("SymmetricProduct: y is x");
   const int* outer = A_->outerIndexPtr();
   const int* inner = A_->innerIndexPtr();
   const double* val = A_->valuePtr();

@@ -27,7 +27,7 @@ class SymmetricProduct {
   // The matrix (the constructor's pattern) whose products apply() takes, until the next call;
   // it is read, not copied, except for the wide columns' entries.
   void setMatrix(const Eigen::SparseMatrix<double>& upper);
-  // y = A x with the matrix of the last setMatrix().
+  // y = A x with the matrix of the last setMatrix(); y is not x.
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y);
 
   int numChunks() const { return static_cast<int>(chunks_.size()); }
@@ -47,6 +47,7 @@ class SymmetricProduct {
     std::vector<double> sums;
   };
   const Eigen::SparseMatrix<double>* A_ = nullptr;
+  Eigen::Index nonZeros_ = 0;  // of the pattern
   bool serial_ = false;
   std::vector<int> wideIndex_;  // per column: its place among the wide columns, or -1
   std::vector<int> wideColumns_;

@@ -6,6 +6,7 @@
 
 #include "kernel/lattice/lattice.h"
 #include "kernel/solve/levenberg_marquardt.h"
+#include "kernel/solve/symmetric_product.h"
 #include "kernel/terms/fairing.h"
 #include "kernel/terms/planar.h"
 
@@ -210,11 +211,13 @@ TEST(Solve, PlanarizesNoisyPolylines) {
 
 // The solve takes the same steps on one thread and on two: PCG's product and its sums are
 // taken in a fixed order (kernel/solve/symmetric_product, the fused vector passes). A sheet of
-// 22500 vertices, so that the vector passes split into several tasks (of 32768 entries).
+// 28900 vertices: the vector passes split into several tasks (of 32768 entries) and the
+// product into chunks and wide columns (the planes).
 TEST(Solve, SameStepsOnAnyNumberOfThreads) {
-  const auto L = lattice::Lattice::parallelogram(150, 150);
+  const auto L = lattice::Lattice::parallelogram(170, 170);
   Eigen::VectorXd x[2];
   int iterations[2] = {0, 0}, cg[2] = {0, 0};
+  long nonZeros = 0;
   for (int k = 0; k < 2; ++k) {
     tbb::task_arena(k + 1).execute([&] {
       auto problem = planarSheetProblem(L, 11);
@@ -225,9 +228,11 @@ TEST(Solve, SameStepsOnAnyNumberOfThreads) {
       x[k] = problem->x();
       iterations[k] = s.iterations;
       cg[k] = s.pcgIterations;
+      nonZeros = s.nonZeros;
     });
   }
   ASSERT_GT(x[0].size(), 2 * 32768);
+  ASSERT_GT(nonZeros, solve::SymmetricProduct::kSerialEntries);
   EXPECT_EQ(iterations[0], iterations[1]);
   EXPECT_EQ(cg[0], cg[1]);
   EXPECT_GT(cg[0], 0);

@@ -20,16 +20,20 @@ struct Case {
   Eigen::MatrixXd full;  // the oracle's matrix
 };
 
-// n columns: the first n - wide banded (up to `band` above the diagonal, a few entries per
-// column), the last `wide` columns with `perWide` rows anywhere above. Column `skip` is empty.
-Case makeCase(int n, int wide, int band, int perWide, int skip, unsigned seed) {
+// n columns: banded ones (up to `band` above the diagonal, a few entries per column) and
+// `wide` ones with `perWide` rows anywhere above: the last `wide` columns, or (spread) every
+// (n / wide)-th column, so that banded columns after a wide one have entries in its row and
+// chunks hold wide columns between banded ones. Column `skip` is empty.
+Case makeCase(int n, int wide, int band, int perWide, int skip, unsigned seed,
+              bool spread = false) {
   std::mt19937 g(seed);
   std::uniform_real_distribution<double> value(-1.0, 1.0);
   std::vector<Eigen::Triplet<double>> t;
   for (int c = 0; c < n; ++c) {
     if (c == skip) continue;
     if (c % 7 != 3) t.emplace_back(c, c, 4.0 + value(g));  // some diagonals missing
-    if (c < n - wide) {
+    const bool isWide = spread ? wide > 0 && c > 0 && c % (n / wide) == 0 : c >= n - wide;
+    if (!isWide) {
       std::uniform_int_distribution<int> up(1, band);
       for (int k = 0; k < 5; ++k) {
         const int r = c - up(g);
@@ -77,12 +81,13 @@ TEST(SymmetricProduct, ChunksAndWideColumns) {
   // Small chunks and a small wide span, so that a 2000-column matrix has many chunks, wide
   // columns and row blocks; the serial bound does not apply (it is for the defaults only).
   const int n = 2000;
-  const Case k = makeCase(n, 60, 30, 300, 555, 3);
-  ASSERT_GE(k.upper.nonZeros(), SymmetricProduct::kSerialEntries / 100);
-  SymmetricProduct P(k.upper, /*entriesPerChunk=*/500, /*wideSpan=*/100, /*serialEntries=*/0);
-  EXPECT_GT(P.numChunks(), 10);
-  EXPECT_GT(P.wideEntries(), 60 * 200);
-  expectProduct(k, P, 4);
+  for (const bool spread : {false, true}) {
+    const Case k = makeCase(n, 60, 30, 300, 555, 3, spread);
+    SymmetricProduct P(k.upper, /*entriesPerChunk=*/500, /*wideSpan=*/100, /*serialEntries=*/0);
+    EXPECT_GT(P.numChunks(), 10);
+    EXPECT_GT(P.wideEntries(), 60 * 150) << spread;
+    expectProduct(k, P, 4);
+  }
 }
 
 TEST(SymmetricProduct, DefaultsOnALargeMatrix) {
@@ -123,7 +128,7 @@ TEST(SymmetricProduct, DefaultsOnALargeMatrix) {
 }
 
 TEST(SymmetricProduct, SameBitsOnAnyNumberOfThreads) {
-  const Case k = makeCase(3000, 80, 40, 500, -1, 6);
+  const Case k = makeCase(3000, 80, 40, 500, -1, 6, /*spread=*/true);
   SymmetricProduct P(k.upper, 800, 200, 0);
   P.setMatrix(k.upper);
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(3000, -1.0, 2.0), y1, y2;
@@ -152,6 +157,12 @@ TEST(SymmetricProduct, RejectsMisuse) {
   Eigen::SparseMatrix<double> other(50, 50);
   other.makeCompressed();
   EXPECT_THROW(P.setMatrix(other), std::invalid_argument);
+  Eigen::SparseMatrix<double> fewer = k.upper;  // the same size, another pattern
+  fewer.prune([](Eigen::Index r, Eigen::Index c, double) { return r == c; });
+  EXPECT_THROW(P.setMatrix(fewer), std::invalid_argument);
+  P.setMatrix(k.upper);
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(100);
+  EXPECT_THROW(P.apply(x, x), std::invalid_argument);
   Eigen::SparseMatrix<double> rect(10, 20);
   rect.makeCompressed();
   EXPECT_THROW(SymmetricProduct{rect}, std::invalid_argument);
