@@ -58,6 +58,7 @@ struct Surface::Impl {
   Eigen::MatrixX3i F;
   std::vector<std::array<Eigen::Vector3d, 3>> cornerNormals;  // unit, per triangle corner
   TriangleMeshIndex index;
+  MeshBorder border;
   std::vector<double> cumulativeArea;  // prefix sums of triangle areas
   double area = 0.0;
   double diagonal = 0.0;
@@ -149,6 +150,7 @@ void Surface::Impl::finalize() {
   area = sum;
   diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
   index.build(V, F);
+  border = MeshBorder(F);
 }
 
 Eigen::Vector3d Surface::Impl::meshNormal(const ClosestPoint& c) const {
@@ -446,6 +448,21 @@ bool Surface::isExact() const { return impl_->exact; }
 ClosestPoint Surface::closest(const Eigen::Vector3d& p) const {
   ClosestPoint c = impl_->index.closest(p);
   c.normal = impl_->meshNormal(c);
+  // Of the mesh point (on an exact surface the refined point lies near it, within the
+  // triangulation's deflection of its border where it is on the border).
+  if (const auto on = impl_->border.locate(c.triangle, c.bary)) {
+    c.onBorder = true;
+    const Impl& m = *impl_;
+    auto at = [&](int v) -> Eigen::Vector3d { return m.V.row(v).transpose(); };
+    if (on->first != on->second) {
+      c.borderTangent = (at(on->second) - at(on->first)).normalized();
+    } else if (const auto nb = m.border.neighbours(on->first); nb[0] >= 0) {
+      // A vertex: smooth where its two border edges turn by less than 30 degrees.
+      const Eigen::Vector3d in = (at(on->first) - at(nb[0])).normalized(),
+                            out = (at(nb[1]) - at(on->first)).normalized();
+      if (in.dot(out) > std::cos(M_PI / 6)) c.borderTangent = (in + out).normalized();
+    }
+  }
   if (impl_->exact) impl_->refine(p, c);
   return c;
 }

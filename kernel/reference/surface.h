@@ -6,8 +6,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <TopoDS_Shape.hxx>
+#include <array>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace hexweb::reference {
@@ -18,6 +20,38 @@ struct ClosestPoint {
   int triangle = -1;                                  // triangle of the triangulation
   Eigen::Vector3d bary = Eigen::Vector3d::Zero();     // barycentric coordinates in it
   double distance = 0.0;
+  // Set by Surface::closest: the point is on the surface's border (of its triangulation: on an
+  // edge of one triangle only, or at a vertex of such an edge), so the direction to a point
+  // past the border need not be the normal; and there the border's unit tangent where the
+  // border is smooth (on an edge, or at a vertex where the border turns by less than 30
+  // degrees), zero at a corner.
+  bool onBorder = false;
+  Eigen::Vector3d borderTangent = Eigen::Vector3d::Zero();
+};
+
+// The border of a triangle mesh: its edges of one triangle only and their vertices.
+class MeshBorder {
+ public:
+  MeshBorder() = default;
+  explicit MeshBorder(const Eigen::MatrixX3i& F);
+  // Where the point of triangle t at barycentric coordinates `bary` is on the border: the ends
+  // (a, b) of the border edge it is on (the opposite coordinate at most eps), (v, v) at a border
+  // vertex v (the other two at most eps), nullopt elsewhere.
+  std::optional<std::pair<int, int>> locate(int t, const Eigen::Vector3d& bary,
+                                            double eps = 1e-9) const;
+  bool contains(int t, const Eigen::Vector3d& bary, double eps = 1e-9) const {
+    return locate(t, bary, eps).has_value();
+  }
+  // The two border neighbours of border vertex v; -1, -1 where the border is not a simple loop
+  // through v (more than two border edges meet there) or v is not on it.
+  std::array<int, 2> neighbours(int v) const;
+
+ private:
+  Eigen::MatrixX3i F_;
+  // Per triangle: bit k, the edge opposite corner k is a border edge; bit 3 + k, corner k is a
+  // border vertex.
+  std::vector<unsigned char> flags_;
+  std::vector<std::array<int, 2>> neighbours_;  // per vertex
 };
 
 // Exact closest points and ray hits on a triangle mesh (BVH); cheap to rebuild, so the

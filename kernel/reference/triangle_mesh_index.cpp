@@ -1,7 +1,10 @@
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "kernel/reference/bvh_detail.h"
 #include "kernel/reference/surface.h"
@@ -133,6 +136,66 @@ std::optional<ClosestPoint> TriangleMeshIndex::lineHit(const Eigen::Vector3d& p,
   const Eigen::Vector3d& n = m.normals[static_cast<std::size_t>(bestTri)];
   if (n.squaredNorm() > 0.0) r.normal = n;
   return r;
+}
+
+MeshBorder::MeshBorder(const Eigen::MatrixX3i& F) : F_(F) {
+  // Undirected edges, sorted, with the triangle and corner opposite: an edge met once is on the
+  // border.
+  struct Edge {
+    int a, b, t, k;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(static_cast<std::size_t>(3 * F.rows()));
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const auto [a, b] = std::minmax(F(t, (k + 1) % 3), F(t, (k + 2) % 3));
+      edges.push_back({a, b, static_cast<int>(t), k});
+    }
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& x, const Edge& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  flags_.assign(static_cast<std::size_t>(F.rows()), 0);
+  neighbours_.assign(F.rows() ? static_cast<std::size_t>(F.maxCoeff()) + 1 : 0, {-1, -1});
+  std::vector<int> degree(neighbours_.size(), 0);  // border edges at a vertex
+  auto link = [&](int v, int w) {
+    const auto i = static_cast<std::size_t>(v);
+    if (degree[i] < 2) neighbours_[i][static_cast<std::size_t>(degree[i])] = w;
+    ++degree[i];
+  };
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    if (j == i + 1) {
+      flags_[static_cast<std::size_t>(edges[i].t)] |= static_cast<unsigned char>(1 << edges[i].k);
+      link(edges[i].a, edges[i].b);
+      link(edges[i].b, edges[i].a);
+    }
+    i = j;
+  }
+  for (std::size_t v = 0; v < degree.size(); ++v)
+    if (degree[v] != 2) neighbours_[v] = {-1, -1};
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (degree[static_cast<std::size_t>(F(t, k))] > 0)
+        flags_[static_cast<std::size_t>(t)] |= static_cast<unsigned char>(1 << (3 + k));
+}
+
+std::optional<std::pair<int, int>> MeshBorder::locate(int t, const Eigen::Vector3d& bary,
+                                                      double eps) const {
+  if (t < 0 || static_cast<std::size_t>(t) >= flags_.size()) return std::nullopt;
+  const unsigned char f = flags_[static_cast<std::size_t>(t)];
+  for (int k = 0; k < 3; ++k) {
+    if (bary[k] > eps) continue;
+    const int o1 = (k + 1) % 3, o2 = (k + 2) % 3;
+    if (bary[o1] <= eps && (f & (1 << (3 + o2)))) return std::pair{F_(t, o2), F_(t, o2)};
+    if (bary[o2] <= eps && (f & (1 << (3 + o1)))) return std::pair{F_(t, o1), F_(t, o1)};
+    if (f & (1 << k)) return std::pair{F_(t, o1), F_(t, o2)};  // the edge opposite corner k
+  }
+  return std::nullopt;
+}
+
+std::array<int, 2> MeshBorder::neighbours(int v) const {
+  if (v < 0 || static_cast<std::size_t>(v) >= neighbours_.size()) return {-1, -1};
+  return neighbours_[static_cast<std::size_t>(v)];
 }
 
 }  // namespace hexweb::reference

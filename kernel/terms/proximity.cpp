@@ -13,9 +13,10 @@ namespace hexweb::terms {
 ProximityWebToReferenceTerm::ProximityWebToReferenceTerm(const reference::Surface& surface,
                                                          const std::vector<int>& vertices)
     : surface_(surface) {
-  for (int v : vertices) addBlock(1, {3 * v, 3 * v + 1, 3 * v + 2});
+  for (int v : vertices) addBlock(3, {3 * v, 3 * v + 1, 3 * v + 2});
   foot_.assign(vertices.size(), Eigen::Vector3d::Zero());
-  normal_.assign(vertices.size(), Eigen::Vector3d::UnitZ());
+  directions_.assign(vertices.size(), Eigen::Matrix3d::Zero());
+  for (auto& D : directions_) D(0, 2) = 1.0;
   // NaN until the first update: no position matches.
   at_.assign(vertices.size(), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
   distance_.assign(vertices.size(), 0.0);
@@ -35,11 +36,24 @@ void ProximityWebToReferenceTerm::update(const double* x) {
       // sign follows the normal, so the residual is a signed distance.
       const Eigen::Vector3d d = p - cp.point;
       const double len = d.norm();
-      if (len > 1e-12 * (1.0 + p.norm())) {
-        normal_[b] = (cp.normal.dot(d) >= 0.0 ? 1.0 : -1.0) * d / len;
-      } else {
-        normal_[b] = cp.normal;
+      const bool off = len > 1e-12 * (1.0 + p.norm());
+      const Eigen::Vector3d n =
+          off ? Eigen::Vector3d((cp.normal.dot(d) >= 0.0 ? 1.0 : -1.0) * d / len) : cp.normal;
+      Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+      D.row(0) = n.transpose();
+      if (cp.onBorder && off) {  // (on the border line itself, moving inwards is free)
+        // The distance to the border line (a smooth border) or point (a corner): the offset
+        // across the line, or all of it, counts; at the foot only the first row is not zero.
+        const Eigen::Vector3d across = n.cross(cp.borderTangent);
+        if (across.norm() > 0.5) {
+          D.row(1) = across.normalized().transpose();
+        } else {
+          const Eigen::Vector3d t1 = n.unitOrthogonal();
+          D.row(1) = t1.transpose();
+          D.row(2) = n.cross(t1).transpose();
+        }
       }
+      directions_[b] = D;
     }
   });
 }
@@ -48,9 +62,11 @@ void ProximityWebToReferenceTerm::evaluateBlock(int b, const double* x, double* 
                                                 double* J) const {
   const int* c = cols(b);
   const Eigen::Vector3d p(x[c[0]], x[c[1]], x[c[2]]);
-  r[0] = normal_[b].dot(p - foot_[b]);
-  if (J)
-    for (int k = 0; k < 3; ++k) J[k] = normal_[b][k];
+  const Eigen::Vector3d r3 = directions_[b] * (p - foot_[b]);
+  for (int i = 0; i < 3; ++i) r[i] = r3[i];
+  if (J)  // row-major
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) J[3 * i + k] = directions_[b](i, k);
 }
 
 CurveOnWebTerm::CurveOnWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vector3d> samples,
@@ -59,20 +75,7 @@ CurveOnWebTerm::CurveOnWebTerm(const Eigen::MatrixX3i& F, std::vector<Eigen::Vec
   if (F_.rows() == 0) throw std::invalid_argument("curve-on-web term: the web has no triangle");
   bary_.assign(samples_.size(), Eigen::Vector3d(1.0, 0.0, 0.0));
   directions_.assign(samples_.size(), Eigen::Matrix3d::Zero());
-  // Border edges: edges of one triangle only.
-  std::map<std::pair<int, int>, int> count;
-  for (Eigen::Index f = 0; f < F_.rows(); ++f)
-    for (int k = 0; k < 3; ++k) ++count[std::minmax(F_(f, (k + 1) % 3), F_(f, (k + 2) % 3))];
-  borderEdge_.assign(F_.rows(), 0);
-  borderVertex_.assign(F_.maxCoeff() + 1, 0);
-  for (Eigen::Index f = 0; f < F_.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = F_(f, (k + 1) % 3), b = F_(f, (k + 2) % 3);
-      if (count[std::minmax(a, b)] == 1) {
-        borderEdge_[f] |= static_cast<char>(1 << k);
-        borderVertex_[a] = borderVertex_[b] = 1;
-      }
-    }
+  border_ = reference::MeshBorder(F_);
   std::vector<int> cols9;
   for (int k = 0; k < 3; ++k)
     for (int c = 0; c < 3; ++c) cols9.push_back(3 * F_(0, k) + c);
@@ -108,17 +111,7 @@ void CurveOnWebTerm::update(const double* x) {
       const Eigen::Vector3d n = cp.normal.allFinite() && cp.normal.squaredNorm() > 0.5
                                     ? Eigen::Vector3d(cp.normal)
                                     : Eigen::Vector3d(Eigen::Vector3d::UnitZ());
-      // On the border: on a border edge (its opposite barycentric coordinate 0), or at a
-      // border vertex (the other two 0).
-      bool border = false;
-      const double eps = 1e-9;
-      for (int k = 0; k < 3; ++k) {
-        if (cp.bary[k] > eps) continue;
-        if (borderEdge_[f] & (1 << k)) border = true;
-        const int o1 = (k + 1) % 3, o2 = (k + 2) % 3;
-        if (cp.bary[o1] <= eps && borderVertex_[F_(f, o2)]) border = true;
-        if (cp.bary[o2] <= eps && borderVertex_[F_(f, o1)]) border = true;
-      }
+      const bool border = border_.contains(f, cp.bary);
       Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
       D.row(0) = n.transpose();
       if (border) {

@@ -1,7 +1,13 @@
 // f_prox, paper Sec. 3 "Reference Shape", in both variants:
 //  - WebToReference: Σ_v dist(v, Φ)², linearized at the orthogonal projection v' of v onto Φ
 //    as the signed distance along the unit direction n' from v' to v (the surface normal
-//    where v' is inside a face): r = n'ᵀ(v - v'), equal to dist at v; 1 residual, 3 columns.
+//    where v' is inside a face): r = n'ᵀ(v - v'), equal to dist at v. Where v' is on Φ's
+//    border, the distance to the border's tangent line through v' (a corner: to v'), which has
+//    the same value at v: a vertex past the border that moves across the border line moves away
+//    from it, which the distance along n' alone does not see (measured: planarity and fairing
+//    then held 85 vertices of an 80k-vertex dome web 3 mm past its border, E stalled at 7e-9
+//    instead of 1.2e-11), while it may still slide along the border. 3 residuals (inside the
+//    2nd and 3rd are zero), 3 columns.
 //  - ReferenceToWeb: Σ_x dist(x, Ψ)² over a dense sample x of Φ, by CurveOnWebTerm below (the
 //    same expression as the paper's f_bdry with the boundary curve's samples).
 #pragma once
@@ -27,7 +33,10 @@ class ProximityWebToReferenceTerm : public solve::Term {
 
  private:
   const reference::Surface& surface_;
-  std::vector<Eigen::Vector3d> foot_, normal_, at_;  // per block
+  std::vector<Eigen::Vector3d> foot_, at_;  // per block
+  // Per block, rows: n'; and on Φ's border the direction across the border line (or, at a
+  // corner, two directions across n'); zero rows otherwise.
+  std::vector<Eigen::Matrix3d> directions_;
   std::vector<double> distance_;
 };
 
@@ -54,8 +63,7 @@ class CurveOnWebTerm : public solve::Term {
   std::vector<Eigen::Vector3d> samples_;
   std::vector<Eigen::Vector3d> bary_;        // per sample
   std::vector<Eigen::Matrix3d> directions_;  // per sample: rows n, and t1, t2 (or 0)
-  std::vector<char> borderEdge_;             // per triangle, bit k: edge opposite vertex k
-  std::vector<char> borderVertex_;
+  reference::MeshBorder border_;
   reference::TriangleMeshIndex index_;
   bool built_ = false;
   std::string name_;

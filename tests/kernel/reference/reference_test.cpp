@@ -386,7 +386,17 @@ TEST(Surface, SewnFacesShareEdgesAndNormalsPointOut) {
       const ClosestPoint c = s.closest(p);
       EXPECT_NEAR(c.distance, 1.0, 1e-9);
       EXPECT_NEAR(c.normal.dot(p - c.point), 1.0, 1e-9) << p.transpose();
+      EXPECT_FALSE(c.onBorder) << p.transpose();
     }
+    // On the border only at the open rim (z = 2): past its edge y = 0 and at its corner
+    // (0, 0, 2); not at the sewn edge x = y = 0 between two faces.
+    const ClosestPoint rim = s.closest(Vector3d(2, -0.5, 2.5));
+    EXPECT_NEAR((rim.point - Vector3d(2, 0, 2)).norm(), 0.0, 1e-9);
+    EXPECT_TRUE(rim.onBorder);
+    EXPECT_TRUE(s.closest(Vector3d(-0.5, -0.5, 2.5)).onBorder);
+    const ClosestPoint sewn = s.closest(Vector3d(-1, -1, 1));
+    EXPECT_NEAR((sewn.point - Vector3d(0, 0, 1)).norm(), 0.0, 1e-9);
+    EXPECT_FALSE(sewn.onBorder);
   }
 }
 

@@ -152,11 +152,11 @@ TEST(Terms, ProximityBothVariants) {
   w2r.update(pb.x().data());
   EXPECT_TRUE(test::jacobianMatches(w2r, randomized(pb.x(), 1, 0.05), 1e-7));
   // At the current iterate the linearized residual is the true distance.
-  std::vector<double> r(1);
+  std::vector<double> r(3);
   for (int b = 0; b < w2r.numBlocks(); ++b) {
     w2r.evaluateBlock(b, pb.x().data(), r.data(), nullptr);
     const Eigen::Vector3d p = pb.x().segment<3>(3 * all[b]);
-    EXPECT_NEAR(std::abs(r[0]), S.closest(p).distance, 1e-9);
+    EXPECT_NEAR(Eigen::Vector3d(r[0], r[1], r[2]).norm(), S.closest(p).distance, 1e-9);
   }
 
   // Reference to web: the reference's samples held to their closest web points.
@@ -302,7 +302,7 @@ TEST(Terms, BoundaryTangentValues) {
 }
 
 // ProximityWebToReferenceTerm values on the flat square [0, 2]² (z = 0, normal +z): the signed
-// height above it inside, the distance to the border edge outside.
+// height above it inside; outside, the distance to the border edge's line or to the corner.
 TEST(Terms, ProximityWebToReferenceValues) {
   const reference::Surface S = [] {
     Eigen::MatrixX3d V(4, 3);
@@ -311,29 +311,52 @@ TEST(Terms, ProximityWebToReferenceValues) {
     F << 0, 1, 2, 0, 2, 3;
     return reference::Surface::fromMesh(V, F);
   }();
-  Eigen::MatrixX3d V(3, 3);
-  V << 1.0, 0.5, 0.5, 1.5, 1.0, -0.25, 3.0, 1.0, 1.0;
+  Eigen::MatrixX3d V(4, 3);
+  V << 1.0, 0.5, 0.5, 1.5, 1.0, -0.25, 3.0, 1.0, 1.0, 3.0, 3.0, 1.0;
   solve::Problem pb(V);
-  terms::ProximityWebToReferenceTerm t(S, {0, 1, 2});
+  terms::ProximityWebToReferenceTerm t(S, {0, 1, 2, 3});
   // Before any update no position is one the closest points were found for (NaN).
   for (const auto& p : t.updatedAt()) EXPECT_FALSE(p == p);
   t.update(pb.x().data());
-  const double want[3] = {0.5, -0.25, std::sqrt(2.0)};
-  for (int b = 0; b < 3; ++b) {
-    double r, J[3];
-    t.evaluateBlock(b, pb.x().data(), &r, J);
-    EXPECT_NEAR(r, want[b], 1e-12) << "vertex " << b;
-    EXPECT_NEAR(Eigen::Vector3d(J[0], J[1], J[2]).norm(), 1.0, 1e-12);
+  const double want[4] = {0.5, -0.25, std::sqrt(2.0), std::sqrt(3.0)};
+  auto residual = [&](int b, const Eigen::Vector3d& p) {
+    Eigen::VectorXd x = pb.x();
+    x.segment<3>(3 * b) = p;
+    double r[3];
+    t.evaluateBlock(b, x.data(), r, nullptr);
+    return Eigen::Vector3d(r[0], r[1], r[2]);
+  };
+  for (int b = 0; b < 4; ++b) {
+    double r[3], J[9];
+    t.evaluateBlock(b, pb.x().data(), r, J);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Jm(J);
+    // At the update only the first row is not zero: the signed distance.
+    EXPECT_NEAR(r[0], want[b], 1e-12) << "vertex " << b;
+    EXPECT_NEAR(r[1], 0.0, 1e-12);
+    EXPECT_NEAR(r[2], 0.0, 1e-12);
+    if (b < 2) {  // inside: along the normal, one row
+      EXPECT_NEAR((Jm.row(0) - Eigen::RowVector3d(0, 0, 1)).norm(), 0.0, 1e-12);
+      EXPECT_EQ(Jm.bottomRows(2).norm(), 0.0);
+    }
     // What the quality figures may take from the update: the position and |distance|.
     EXPECT_EQ(t.updatedAt()[b], Eigen::Vector3d(V.row(b).transpose())) << "vertex " << b;
     EXPECT_NEAR(t.distances()[b], std::abs(want[b]), 1e-12) << "vertex " << b;
   }
-  // The third vertex's direction is from the foot (2, 1, 0) towards it: (1, 0, 1)/√2.
-  double r, J[3];
-  t.evaluateBlock(2, pb.x().data(), &r, J);
-  EXPECT_NEAR(J[0], std::sqrt(0.5), 1e-12);
-  EXPECT_NEAR(J[1], 0.0, 1e-12);
-  EXPECT_NEAR(J[2], std::sqrt(0.5), 1e-12);
+  // The third vertex's direction is from the foot (2, 1, 0) on the border edge x = 2 towards
+  // it: (1, 0, 1)/√2. Until the next update its model is the distance to the edge's line
+  // (x = 2, z = 0): sliding along it to (3, 1.5, 1) stays √2; moved to (3, 1, 0) it is 1 (the
+  // distance along n' alone would be 1/√2).
+  double r[3], J[9];
+  t.evaluateBlock(2, pb.x().data(), r, J);
+  EXPECT_NEAR(
+      (Eigen::Vector3d(J[0], J[1], J[2]) - Eigen::Vector3d(1, 0, 1) / std::sqrt(2.0)).norm(), 0.0,
+      1e-12);
+  EXPECT_NEAR(residual(2, {3, 1.5, 1}).norm(), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(residual(2, {3, 1, 0}).norm(), 1.0, 1e-12);
+  // The fourth is past the corner (2, 2, 0), where the border turns by 90 degrees: the
+  // distance to the corner, √(1 + 2.25 + 1) at (3, 3.5, 1).
+  EXPECT_NEAR(residual(3, {3, 3.5, 1}).norm(), std::sqrt(4.25), 1e-12);
+  EXPECT_TRUE(test::jacobianMatches(t, randomized(pb.x(), 3, 0.05), 1e-7));
 }
 
 // potentialPairs of CurveOnWebTerm on two triangles sharing an edge: all coordinate pairs
