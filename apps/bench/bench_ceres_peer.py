@@ -13,9 +13,11 @@ Cases (BENCH_CASES, default "planar geodesic"):
             (0.01), proximity (1); BENCH_PLANAR_SIZES (default "5000 20000"; 80000 adds ~15 min)
   geodesic  three geodesic families through the closed curve of Fig. 7 (w 8e-5), fairing II
             (1), the curve on the web (1); BENCH_GEODESIC_SIZES (default "8000 20000")
-Runs per case and size (BENCH_REPS, default 3, medians of the solve times; the rest from the
-last run): hexweb with its defaults (block-Jacobi PCG with truncated steps and the exact finish)
-and with the former default (`former`: vertex-decoupled, pcg_model_tolerance 0), one level and
+Runs per case and size (BENCH_REPS, default 3, above 10,000 vertices BENCH_REPS_LARGE, default
+1; medians of the solve times, the rest from the last run; a run stopped by its time limit is
+not repeated): hexweb with its defaults (block-Jacobi PCG with truncated steps and the exact
+finish) and with the former default (`former`: vertex-decoupled, pcg_model_tolerance 0; not
+with BENCH_FORMER=0), one level and
 the default levels, at most 100 iterations; Ceres
 cgnr and sparse, at most 100 iterations. With levels, hexweb's "solve s" and "its" are the
 finest level's (quality.json) and "wall s" covers every level: compare wall there.
@@ -52,6 +54,7 @@ sizes = {"planar": [int(n) for n in os.environ.get("BENCH_PLANAR_SIZES", "5000 2
 work = tempfile.mkdtemp(prefix="hexweb-bench-ceres.")
 
 FORMER = {"pcg_preconditioner": "vertex-decoupled", "pcg_model_tolerance": 0}
+paths = [("default", {})] + ([("former", FORMER)] if os.environ.get("BENCH_FORMER", "1") != "0" else [])
 
 
 def job(case, n, solver):
@@ -120,8 +123,15 @@ def fmt(x, f="%.3g"):
     return "-" if x is None else f % x
 
 
+def capped(r):
+    """Stopped by its wall-clock limit: its time is the limit, a repetition would measure it again."""
+    return "time limit" in r["message"].lower() or "maximum solver time" in r["message"].lower()
+
+
 def median_runs(fn, n):
-    rs = [fn() for _ in range(reps if n <= 10000 else reps_large)]
+    rs = [fn()]
+    while len(rs) < (reps if n <= 10000 else reps_large) and not capped(rs[0]):
+        rs.append(fn())
     last = rs[-1]
     last["solve"] = statistics.median(r["solve"] for r in rs)
     last["wall"] = statistics.median(r["wall"] for r in rs)
@@ -134,8 +144,8 @@ def median_runs(fn, n):
 def main():
     write_dome(os.path.join(work, "dome.obj"))
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
-    print("machine: %d cores, %s, load %s; medians of %d (%d above 10k vertices); Ceres runs "
-          "stop after %s s" % (os.cpu_count(), cpu, open("/proc/loadavg").read().split()[0], reps,
+    print("machine: %d cores, %s, load %s; medians of %d (%d above 10k vertices; a run stopped by "
+          "its time limit once); Ceres runs stop after %s s" % (os.cpu_count(), cpu, open("/proc/loadavg").read().split()[0], reps,
                                reps_large, peer_limit))
     for case in cases:
         cols = {"planar": ["planarity", "fairness_iii", "proximity"],
@@ -154,7 +164,7 @@ def main():
             os.replace(os.path.join(sdir, "web-untrimmed.json" if q.get("trimmed") else "web.json"), start)
             runs = {}
             full = {"max_iterations": 100, "stop": "energy", "time_limit_s": 600}
-            for path, extra in (("default", {}), ("former", FORMER)):
+            for path, extra in paths:
                 for lv, lvs in (("1 level", {"levels": 1}), ("levels", {})):
                     jf = job(case, n, dict(full, **lvs, **extra))
                     r = median_runs(lambda: hexweb_run(jf, os.path.join(work, "out")), n)
@@ -186,7 +196,7 @@ def main():
                     "  ".join("%9s" % fmt(f.get(c)) for c in cols), r["message"][:40]))
             if case == "planar":
                 print("%6d  to planarity <= 1e-5:" % n)
-                for path, extra in (("default", {}), ("former", FORMER)):
+                for path, extra in paths:
                     for lv, lvs in (("1 level", {"levels": 1}), ("levels", {})):
                         jf = job(case, n, dict({"max_iterations": 200, "targets": {"planarity": 1e-5},
                                                 "stop": "energy", "time_limit_s": 600}, **lvs, **extra))

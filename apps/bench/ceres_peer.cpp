@@ -199,11 +199,12 @@ class FairCost<4> : public ceres::SizedCostFunction<3, 3, 3, 3, 3> {
 // closest point): smooth through Φ; gradient the unit direction from the closest point.
 // Held (`--proximity tangent`, the default of a solve): the distance to the tangent plane at the
 // closest point p' with the surface normal n' there, n'·(x − p'), p' and n' updated after each
-// accepted step (hexweb's formulation). The exact distance has creases at the reference mesh's
-// edges, which stall Gauss-Newton once the web is finer than the mesh (80k vertices on the
-// 121 x 93 dome: E stuck at 6e-10, planarity 2e-5 after 100 iterations; held: planarity 1e-5 in
-// 12 iterations). Ceres' stored cost of the current point is the one before the update.
-// The variables are the solve's coordinates x = (v - c)/D.
+// accepted step (hexweb's formulation inside a face; where p' is on the border hexweb also
+// holds the offset across the border's line, which the peer does not). The exact distance has
+// creases at the reference mesh's edges, which stall Gauss-Newton once the web is finer than the
+// mesh (80k vertices on the 121 x 93 dome: E stuck at 6e-10, planarity 2e-5 after 100 iterations;
+// held: planarity 1e-5 in 12 iterations). Ceres' stored cost of the current point is the one before
+// the update. The variables are the solve's coordinates x = (v - c)/D.
 class ProximityCost : public ceres::SizedCostFunction<1, 3> {
  public:
   ProximityCost(const hexweb::reference::Surface& s, double w, const Vec3& c, double D)

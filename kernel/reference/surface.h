@@ -43,7 +43,7 @@ class MeshBorder {
     return locate(t, bary, eps).has_value();
   }
   // The two border neighbours of border vertex v; -1, -1 where the border is not a simple loop
-  // through v (more than two border edges meet there) or v is not on it.
+  // through v (other than two border edges meet there) or v is not on it.
   std::array<int, 2> neighbours(int v) const;
 
  private:

@@ -4,11 +4,18 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <stdexcept>
 
 namespace hexweb::terms {
+
+namespace {
+
+const double kBorderSine = std::sin(M_PI / 12);  // 15 degrees
+
+}  // namespace
 
 ProximityWebToReferenceTerm::ProximityWebToReferenceTerm(const reference::Surface& surface,
                                                          const std::vector<int>& vertices)
@@ -41,9 +48,17 @@ void ProximityWebToReferenceTerm::update(const double* x) {
           off ? Eigen::Vector3d((cp.normal.dot(d) >= 0.0 ? 1.0 : -1.0) * d / len) : cp.normal;
       Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
       D.row(0) = n.transpose();
-      if (cp.onBorder && off) {  // (on the border line itself, moving inwards is free)
-        // The distance to the border line (a smooth border) or point (a corner): the offset
-        // across the line, or all of it, counts; at the foot only the first row is not zero.
+      // Past the border: the distance to the border line (a smooth border) or point (a
+      // corner), the offset across the line, or all of it, counts. At the foot only the first
+      // row is not zero, so the gradient is the same; the Gauss-Newton Hessian gains the
+      // stiffness across the line. Only where the offset leaves the normal by more than 15
+      // degrees: near the normal half-plane over the border line the distance changes from the
+      // distance to the line (outside) to the height above the surface (inside), and the line's
+      // model would hold back a vertex moving inwards (a vertex above the border, or above a
+      // seam of a mesh whose faces do not share their vertices). The vertices the former model
+      // let planarity and fairing hold past the 80k dome's border were off the normal by 46
+      // degrees.
+      if (cp.onBorder && off && n.cross(cp.normal).norm() > kBorderSine) {
         const Eigen::Vector3d across = n.cross(cp.borderTangent);
         if (across.norm() > 0.5) {
           D.row(1) = across.normalized().transpose();

@@ -2,8 +2,9 @@
 //  - WebToReference: Σ_v dist(v, Φ)², linearized at the orthogonal projection v' of v onto Φ
 //    as the signed distance along the unit direction n' from v' to v (the surface normal
 //    where v' is inside a face): r = n'ᵀ(v - v'), equal to dist at v. Where v' is on Φ's
-//    border, the distance to the border's tangent line through v' (a corner: to v'), which has
-//    the same value at v: a vertex past the border that moves across the border line moves away
+//    border and v is off the normal there by more than 15 degrees, the distance to the border's
+//    tangent line through v' (a corner: to v'), which has the same value at v: a vertex past
+//    the border that moves across the border line moves away
 //    from it, which the distance along n' alone does not see (measured: planarity and fairing
 //    then held 85 vertices of an 80k-vertex dome web 3 mm past its border, E stalled at 7e-9
 //    instead of 1.2e-11), while it may still slide along the border. 3 residuals (inside the

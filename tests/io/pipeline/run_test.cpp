@@ -1,5 +1,6 @@
 // The pipeline library (io/pipeline) without the command line: trimming (trimToCurve), nested
-// iteration (solver.levels), jobs given as text, progress and cancel.
+// iteration (solver.levels), jobs given as text, progress and cancel, a web started past the
+// reference's border.
 #include "io/pipeline/run.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/web_io.h"
 #include "kernel/lattice/multilevel.h"
 #include "tests/io/temp_dir.h"
 
@@ -328,4 +330,74 @@ TEST(Pipeline, CancelStopsTheSolve) {
   EXPECT_TRUE(before.cancelled);
   EXPECT_EQ(before.summary.iterations, 0);
   EXPECT_EQ((before.web.V - before.initial.V).norm(), 0.0);
+}
+
+// A planar web started 2% wider than the dome z = 0.9 - 0.25x² - 0.18y² + 0.05xy over
+// [-1.3, 1.3] x [-1, 1] (the bench's dome; the start's vertices on the dome continued past its
+// border, as prolongation extrapolates a coarse web's border row): the proximity term brings
+// every vertex back over the footprint. With the distance along the direction to the closest
+// point alone as its model, planarity and fairing held 20 vertices up to 7.9 mm past the
+// border after these 30 iterations (E 4.7e-7; 1.9e-10 with the border line's distance; checked
+// by building this test on the former term). With `stop: energy` as in the bench's runs: the
+// default stop (figures stall) left the former model's web over the footprint here.
+TEST(Pipeline, AWebStartedPastTheBorderComesBackOverTheReference) {
+  io::testing::TempDir dir;
+  std::ostringstream obj;
+  const int nx = 121, ny = 93;
+  auto dome = [](double x, double y) { return 0.9 - 0.25 * x * x - 0.18 * y * y + 0.05 * x * y; };
+  obj.precision(12);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double x = -1.3 + 2.6 * i / (nx - 1), y = -1.0 + 2.0 * j / (ny - 1);
+      obj << "v " << x << " " << y << " " << dome(x, y) << "\n";
+    }
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const int a = j * nx + i + 1;
+      obj << "f " << a << " " << a + 1 << " " << a + nx + 1 << "\nf " << a << " " << a + nx + 1
+          << " " << a + nx << "\n";
+    }
+  dir.write("dome.obj", obj.str());
+  nlohmann::json job = {{"format", "hexweb-job/1"},
+                        {"name", "past-the-border"},
+                        {"units", "m"},
+                        {"reference", {{"surface", "dome.obj"}}},
+                        {"lattice", {{"domain", "footprint"}, {"vertices", 1500}}},
+                        {"init", {{"method", "closest"}}},
+                        {"properties",
+                         {{{"family", 1}, {"property", "planar"}, {"weight", 9}},
+                          {{"family", 2}, {"property", "planar"}, {"weight", 9}},
+                          {{"family", 3}, {"property", "planar"}, {"weight", 9}}}},
+                        {"fairing", {{{"family", {1, 2, 3}}, {"order", 3}, {"weight", 0.01}}}},
+                        {"proximity", {{"mode", "web-to-reference"}, {"weight", 1}}},
+                        {"solver", {{"levels", 1}, {"time_limit_s", 1e-9}}}};
+  lattice::Web start =
+      pipeline::runJob(pipeline::loadJobText(job.dump(), dir / "start.json")).initial;
+  auto past = [](const lattice::Web& w, int* count) {
+    double worst = 0.0;
+    *count = 0;
+    for (int v = 0; v < w.V.rows(); ++v) {
+      const double d = std::max(std::abs(w.V(v, 0)) - 1.3, std::abs(w.V(v, 1)) - 1.0);
+      if (d > 0.0) ++*count;
+      worst = std::max(worst, d);
+    }
+    return worst;
+  };
+  for (int v = 0; v < start.V.rows(); ++v) {
+    start.V(v, 0) *= 1.02;
+    start.V(v, 1) *= 1.02;
+    start.V(v, 2) = dome(start.V(v, 0), start.V(v, 1));
+  }
+  int out = 0;
+  EXPECT_GT(past(start, &out), 0.01);
+  EXPECT_GT(out, 20);
+  dir.write("start-web.json", io::webToJson(start));
+  job.erase("lattice");  // the file's
+  job["init"] = {{"method", "file"}, {"file", "start-web.json"}};
+  job["solver"] = {{"levels", 1}, {"max_iterations", 30}, {"stop", "energy"}};
+  const pipeline::RunResult r =
+      pipeline::runJob(pipeline::loadJobText(job.dump(), dir / "job.json"));
+  // Within 0.1 mm (measured: 7.6e-6 m; the former model 7.9 mm).
+  EXPECT_LT(past(r.web, &out), 1e-4) << out << " vertices past the border";
+  EXPECT_LT(r.summary.finalEnergy, 1e-8);
 }

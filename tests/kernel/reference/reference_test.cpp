@@ -352,6 +352,56 @@ TEST(Surface, BoundaryLoopsOfGrid) {
   EXPECT_EQ(loops[1].size(), 6u);                                     // a 2 x 1 hole
 }
 
+// The border and its tangent at closest points: on the [0, 3] x [0, 2] grid along its sides, at
+// a vertex between collinear border edges, none at a corner or inside; at a vertex where the
+// border turns by 20 degrees the bisector, by 40 degrees none (a corner).
+TEST(Surface, ClosestPointsKnowTheBorderAndItsTangent) {
+  MatrixX3d V;
+  MatrixX3i F;
+  gridMesh(6, 4, 0.5, flat, V, F);
+  const Surface grid = Surface::fromMesh(V, F);
+  struct Case {
+    Vector3d p, foot, tangent;
+    bool border;
+  };
+  const Case cases[] = {
+      {{1.25, -0.5, 0.2}, {1.25, 0, 0}, Vector3d::UnitX(), true},  // an edge of the side y = 0
+      {{1.0, -0.5, 0.2}, {1.0, 0, 0}, Vector3d::UnitX(), true},    // a vertex of it
+      {{3.5, 1.0, -0.3}, {3, 1, 0}, Vector3d::UnitY(), true},      // side x = 3, from below
+      {{-0.5, -0.5, 0.1}, {0, 0, 0}, Vector3d::Zero(), true},      // the corner
+      {{1.2, 0.7, 0.5}, {1.2, 0.7, 0}, Vector3d::Zero(), false},   // inside
+  };
+  for (const Case& c : cases) {
+    const ClosestPoint q = grid.closest(c.p);
+    EXPECT_NEAR((q.point - c.foot).norm(), 0.0, 1e-12) << c.p.transpose();
+    EXPECT_EQ(q.onBorder, c.border) << c.p.transpose();
+    EXPECT_NEAR(std::abs(q.borderTangent.dot(c.tangent)), c.tangent.norm(), 1e-12)
+        << c.p.transpose();
+    EXPECT_NEAR(q.borderTangent.norm(), c.tangent.norm(), 1e-12) << c.p.transpose();
+  }
+  for (const double turn : {20.0, 40.0}) {
+    // Two triangles (a, d, b), (b, d, c) sharing d-b; the border runs a -> b -> c, turning at b
+    // towards d (b is convex).
+    const double t = turn * M_PI / 180;
+    MatrixX3d W(4, 3);
+    W << -1, 0, 0, 0, 0, 0, std::cos(t), -std::sin(t), 0, 0, -1, 0;
+    MatrixX3i G(2, 3);
+    G << 0, 3, 1, 1, 3, 2;
+    const Surface bent = Surface::fromMesh(W, G);
+    // Out from b between the two edges' outward normals (0, 1) and (sin t, cos t).
+    const Vector3d p = Vector3d(std::sin(t / 2), std::cos(t / 2), 0.0) * 0.5 + Vector3d(0, 0, 0.1);
+    const ClosestPoint q = bent.closest(p);
+    EXPECT_NEAR(q.point.norm(), 0.0, 1e-12) << turn;
+    EXPECT_TRUE(q.onBorder) << turn;
+    if (turn < 30) {
+      EXPECT_NEAR(std::abs(q.borderTangent.dot(Vector3d(std::cos(t / 2), -std::sin(t / 2), 0))),
+                  1.0, 1e-12);
+    } else {
+      EXPECT_EQ(q.borderTangent.norm(), 0.0);
+    }
+  }
+}
+
 TEST(Surface, SewnFacesShareEdgesAndNormalsPointOut) {
   // A 4 x 3 x 2 box without its top: five sewn faces, one boundary loop (the rim).
   const TopoDS_Shape box = BRepPrimAPI_MakeBox(4.0, 3.0, 2.0).Shape();

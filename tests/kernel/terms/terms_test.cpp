@@ -311,14 +311,14 @@ TEST(Terms, ProximityWebToReferenceValues) {
     F << 0, 1, 2, 0, 2, 3;
     return reference::Surface::fromMesh(V, F);
   }();
-  Eigen::MatrixX3d V(4, 3);
-  V << 1.0, 0.5, 0.5, 1.5, 1.0, -0.25, 3.0, 1.0, 1.0, 3.0, 3.0, 1.0;
+  Eigen::MatrixX3d V(5, 3);
+  V << 1.0, 0.5, 0.5, 1.5, 1.0, -0.25, 3.0, 1.0, 1.0, 3.0, 3.0, 1.0, 2.1, 1.0, 1.0;
   solve::Problem pb(V);
-  terms::ProximityWebToReferenceTerm t(S, {0, 1, 2, 3});
+  terms::ProximityWebToReferenceTerm t(S, {0, 1, 2, 3, 4});
   // Before any update no position is one the closest points were found for (NaN).
   for (const auto& p : t.updatedAt()) EXPECT_FALSE(p == p);
   t.update(pb.x().data());
-  const double want[4] = {0.5, -0.25, std::sqrt(2.0), std::sqrt(3.0)};
+  const double want[5] = {0.5, -0.25, std::sqrt(2.0), std::sqrt(3.0), std::sqrt(1.01)};
   auto residual = [&](int b, const Eigen::Vector3d& p) {
     Eigen::VectorXd x = pb.x();
     x.segment<3>(3 * b) = p;
@@ -326,7 +326,7 @@ TEST(Terms, ProximityWebToReferenceValues) {
     t.evaluateBlock(b, x.data(), r, nullptr);
     return Eigen::Vector3d(r[0], r[1], r[2]);
   };
-  for (int b = 0; b < 4; ++b) {
+  for (int b = 0; b < 5; ++b) {
     double r[3], J[9];
     t.evaluateBlock(b, pb.x().data(), r, J);
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Jm(J);
@@ -356,6 +356,11 @@ TEST(Terms, ProximityWebToReferenceValues) {
   // The fourth is past the corner (2, 2, 0), where the border turns by 90 degrees: the
   // distance to the corner, √(1 + 2.25 + 1) at (3, 3.5, 1).
   EXPECT_NEAR(residual(3, {3, 3.5, 1}).norm(), std::sqrt(4.25), 1e-12);
+  // The fifth is past the border edge too, but within 15 degrees of the normal there (0.1 across,
+  // 1 up: 5.7 degrees): one row, so moving inwards over the square is free, as it is for the
+  // distance, which becomes the height 1 there.
+  t.evaluateBlock(4, pb.x().data(), r, J);
+  EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(J + 3, 6).norm(), 0.0);
   EXPECT_TRUE(test::jacobianMatches(t, randomized(pb.x(), 3, 0.05), 1e-7));
 }
 
