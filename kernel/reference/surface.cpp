@@ -23,7 +23,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -497,19 +496,13 @@ std::vector<Eigen::Vector3d> Surface::sampleUniform(int n, unsigned seed) const 
 
 std::vector<std::vector<Eigen::Vector3d>> Surface::boundaryLoops() const {
   const Impl& m = *impl_;
-  // Directed edges of the triangles; an edge whose twin is missing is on the boundary.
-  std::map<std::pair<int, int>, int> count;  // undirected edge -> number of triangles
-  for (Eigen::Index t = 0; t < m.F.rows(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = m.F(t, k), b = m.F(t, (k + 1) % 3);
-      ++count[{std::min(a, b), std::max(a, b)}];
-    }
+  // The border edges (of one triangle only, MeshBorder), directed as the triangles run.
   std::unordered_map<int, std::vector<int>> next;  // boundary edges a -> b as the triangles run
   std::vector<std::pair<int, int>> edges;
   for (Eigen::Index t = 0; t < m.F.rows(); ++t)
     for (int k = 0; k < 3; ++k) {
       const int a = m.F(t, k), b = m.F(t, (k + 1) % 3);
-      if (count[{std::min(a, b), std::max(a, b)}] == 1) {
+      if (m.border.edgeOnBorder(static_cast<int>(t), (k + 2) % 3)) {
         next[a].push_back(static_cast<int>(edges.size()));
         edges.emplace_back(a, b);
       }

@@ -42,6 +42,8 @@ class MeshBorder {
   bool contains(int t, const Eigen::Vector3d& bary, double eps = 1e-9) const {
     return locate(t, bary, eps).has_value();
   }
+  // Is the edge of triangle t opposite its corner k on the border.
+  bool edgeOnBorder(int t, int k) const { return (flags_[static_cast<std::size_t>(t)] >> k) & 1; }
   // The two border neighbours of border vertex v; -1, -1 where the border is not a simple loop
   // through v (other than two border edges meet there) or v is not on it.
   std::array<int, 2> neighbours(int v) const;
